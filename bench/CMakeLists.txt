@@ -1,0 +1,1 @@
+# Benchmarks (Google Benchmark). Speed is measured here, never asserted in tests.

@@ -1,0 +1,147 @@
+// The component SDK: a component declares its variables once, in declare(), and the SDK
+// derives everything FMI needs from that one table: the fmi2* C functions, the state
+// machine, get/set by value reference, state save/restore and serialisation, and the
+// modelDescription.xml. No hand-written XML, no second list that can drift.
+//
+// A component is a class derived from sdk::Component that owns its model's parameters,
+// state, inputs and outputs as plain members and binds them by reference in declare():
+//
+//   void declare(sdk::Ports& p) override {
+//     p.parameter("mass", params_.mass, 270.0, "kg", "total mass m");
+//     p.input("force.x", inputs_.force.x(), 0.0, "N", "thrust in LCS");
+//     p.output("r.x", state_.r.x(), "m", "position in WCS", sdk::Feedthrough::none);
+//   }
+//
+// The whole mutable state of a component must live in declared variables (outputs, locals),
+// so that a saved FMU state captures it; derived data is rebuilt by initialize().
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace lifeline::sdk {
+
+enum class Causality { parameter, calculated_parameter, input, output, local };
+enum class Variability { constant, fixed, tunable, discrete, continuous };
+enum class Type { real, integer, boolean, string };
+
+// Which inputs an output depends on directly, within the same communication point
+// (ModelStructure/Outputs dependencies; drives Gauss-Seidel ordering and loop detection).
+enum class Feedthrough {
+  none,    // a function of the state only (integrators)
+  inputs,  // may depend on every input (logic blocks)
+};
+
+using Value = std::variant<double, int, bool, std::string>;
+using Binding = std::variant<double*, int*, bool*, std::string*>;
+
+struct Variable {
+  std::string name;
+  Type type = Type::real;
+  Causality causality = Causality::local;
+  Variability variability = Variability::continuous;
+  std::string unit;
+  std::string description;
+  Value start;                       // written at instantiation and Reset
+  std::optional<double> min, max;    // Real and Integer only
+  Feedthrough feedthrough = Feedthrough::none;  // outputs only
+  Binding value;                     // where the value lives
+};
+
+// The declaration table. Value references are the declaration order (0, 1, 2, ...).
+class Ports {
+ public:
+  // Parameters: fixed by default; tunable ones may change between steps.
+  void parameter(std::string name, double& v, double start, std::string unit,
+                 std::string description, Variability var = Variability::fixed);
+  void parameter(std::string name, int& v, int start, std::string description,
+                 Variability var = Variability::fixed);
+  void parameter(std::string name, bool& v, bool start, std::string description,
+                 Variability var = Variability::fixed);
+  void parameter(std::string name, std::string& v, std::string start, std::string description,
+                 Variability var = Variability::fixed);
+
+  void input(std::string name, double& v, double start, std::string unit, std::string description);
+
+  void output(std::string name, double& v, std::string unit, std::string description,
+              Feedthrough f);
+  void output(std::string name, int& v, std::string description, Feedthrough f);
+  void output(std::string name, bool& v, std::string description, Feedthrough f);
+
+  // Internal state that is not an output (saved with the FMU state, visible to debuggers).
+  void local(std::string name, double& v, double start, std::string description);
+  void local(std::string name, int& v, int start, std::string description);
+  void local(std::string name, bool& v, bool start, std::string description);
+
+  // Bounds of the variable declared last (Real or Integer).
+  void range(double min, double max);
+
+  const std::vector<Variable>& variables() const { return variables_; }
+  std::vector<Variable>& variables() { return variables_; }
+
+ private:
+  Variable& add(Variable v);
+  std::vector<Variable> variables_;
+};
+
+struct DefaultExperiment {
+  double start_time = 0.0;
+  double stop_time = 10.0;
+  double step_size = 0.01;
+  double tolerance = 1e-6;
+};
+
+struct Identity {
+  std::string model_identifier;  // library base name and modelName
+  std::string description;
+  DefaultExperiment default_experiment;
+};
+
+// An error in a model, reported through the FMI logger as fmi2Error with this text.
+struct ModelError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+class Component {
+ public:
+  virtual ~Component() = default;
+  virtual Identity identity() const = 0;
+  // Bind every variable, once per instance.
+  virtual void declare(Ports& ports) = 0;
+  // Derive the initial state from the parameters (called in initialization mode, again on
+  // exit from it, and after Reset); throw ModelError naming a bad parameter.
+  virtual void initialize() = 0;
+  // Advance from t to t + h with the inputs held. The per-step path: no allocation, no I/O.
+  virtual void step(double t, double h) = 0;
+  // Compute the outputs from the state and the current inputs (after initialize, after each
+  // step, and before a get that follows a set of an input, for feedthrough outputs).
+  virtual void update_outputs() {}
+  // Called after a state was restored (SetFMUstate): rebuild data derived from parameters.
+  virtual void restored() {}
+  // The directory of the FMU's resources (from fmuResourceLocation), empty if none.
+  void set_resource_dir(std::string dir) { resource_dir_ = std::move(dir); }
+  const std::string& resource_dir() const { return resource_dir_; }
+
+ private:
+  std::string resource_dir_;
+};
+
+// Defined once by each FMU (LIFELINE_COMPONENT below): a new instance of its component.
+std::unique_ptr<Component> make_component();
+
+// modelDescription.xml for a component, from its declaration; the GUID is a hash of the
+// identity and the variable table, so a changed interface always gets a new GUID.
+std::string model_description_xml(Component& c);
+std::string guid_of(const Identity& id, const std::vector<Variable>& vars);
+
+}  // namespace lifeline::sdk
+
+#define LIFELINE_COMPONENT(ComponentClass)                           \
+  std::unique_ptr<lifeline::sdk::Component> lifeline::sdk::make_component() { \
+    return std::make_unique<ComponentClass>();                       \
+  }

@@ -1,0 +1,12 @@
+# Importing FMUs (any FMI 2.0 co-simulation FMU) and writing results.
+add_library(lifeline_fmu_import STATIC fmu.cpp model_description.cpp result_writer.cpp)
+target_include_directories(lifeline_fmu_import PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(lifeline_fmu_import PUBLIC lifeline_fmi2 PRIVATE pugixml::pugixml PkgConfig::LIBZIP
+                      ${CMAKE_DL_LIBS} lifeline_warnings)
+
+# Scenario files.
+add_library(lifeline_scenario STATIC scenario.cpp)
+target_include_directories(lifeline_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(lifeline_scenario PRIVATE yaml-cpp lifeline_warnings)
+
+add_subdirectory(cli)

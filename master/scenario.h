@@ -1,0 +1,141 @@
+// A scenario file: which components (FMUs and their parameters), how they are wired, the
+// macro-step and algorithm, what to record, the drill script and the pass criteria.
+// load_scenario() checks the file's own syntax and schema; the names of variables are
+// checked against the FMUs later (wiring), with the marks kept here for precise messages.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace lifeline::master {
+
+// A place in a scenario file, 1-based.
+struct Mark {
+  std::string file;
+  int line = 0;
+  int column = 0;
+  std::string str() const;  // "file:line:column"
+};
+
+// what() is "file:line:column: FIELD: message", e.g.
+//   "drill.yaml:12:5: components.body.rate: expected a positive integer, got 'fast'".
+struct ScenarioError : std::runtime_error {
+  ScenarioError(const Mark& mark, const std::string& field, const std::string& message);
+  Mark mark;
+  std::string field;
+};
+
+// A parameter value as written; its FMI type comes from the FMU's modelDescription.
+struct ParameterValue {
+  std::string name;
+  std::string text;  // the YAML scalar
+  Mark mark;
+};
+
+struct ComponentSpec {
+  std::string name;        // unique in the scenario, no dots
+  std::string fmu;         // as written: a project component ("body_dynamics") or a path
+  std::filesystem::path fmu_path;  // resolved against the scenario's folder; empty if built-in
+  int rate = 1;            // rate divider k: steps every k-th macro-step with k times the step
+  std::vector<ParameterValue> parameters;
+  Mark mark;
+  Mark fmu_mark;
+};
+
+// "component.variable"; variable may be a structured prefix ("force" for force.x/.y/.z),
+// which the master expands member by member.
+struct Endpoint {
+  std::string component;
+  std::string variable;
+  Mark mark;
+  std::string str() const { return component + "." + variable; }
+};
+
+struct Connection {
+  Endpoint from;  // an output
+  Endpoint to;    // an input
+};
+
+enum class Algorithm { jacobi, gauss_seidel };
+
+struct TimeSpec {
+  std::int64_t start_ns = 0;
+  std::int64_t stop_ns = 0;
+  std::int64_t step_ns = 0;
+  Mark mark;
+};
+
+struct RecordSpec {
+  bool all_outputs = true;          // default: every output of every component
+  std::vector<Endpoint> variables;  // when not all_outputs (prefixes expand as above)
+  int every = 1;                    // write a row every k macro-steps
+  Mark mark;
+};
+
+struct DrillEvent {
+  double at = 0;         // s
+  std::string reading;   // a panel reading of ICD.md, e.g. "aah_button"
+  double value = 0;
+  double duration = 0;   // s; "press: X, for: D" is value 1 for D seconds
+  Mark mark;
+};
+
+struct Drill {
+  std::string operator_component;  // the component whose `source` plays the script
+  std::vector<DrillEvent> script;
+  Mark mark;
+};
+
+enum class MetricKind {
+  settle,    // time from which |x - center| <= within holds until the end (per variable,
+             // or of the norm); absent if it never settles
+  integral,  // integral over the run (sum of the variables, or of the norm)
+  final,     // the value at the end
+  max,       // the largest value
+};
+
+struct Metric {
+  std::string name;
+  MetricKind kind = MetricKind::final;
+  std::vector<Endpoint> of;     // one or more variables
+  bool norm = false;            // use the Euclidean norm of (of - center)
+  std::vector<double> center;   // empty, or one per variable
+  double within = 0;            // settle only
+  std::string unit;             // for the report
+  Mark mark;
+};
+
+struct Criterion {
+  std::string metric;
+  std::optional<double> below, above;
+  Mark mark;
+};
+
+struct Scenario {
+  std::string name;
+  std::string description;
+  std::filesystem::path file;
+  TimeSpec time;
+  Algorithm algorithm = Algorithm::gauss_seidel;
+  std::vector<ComponentSpec> components;
+  std::vector<Connection> connections;
+  RecordSpec record;
+  std::optional<Drill> drill;
+  std::vector<Metric> metrics;
+  std::vector<Criterion> pass;
+
+  const ComponentSpec* find_component(const std::string& name) const;
+};
+
+// Throws ScenarioError for the first problem found.
+Scenario load_scenario(const std::filesystem::path& file);
+
+// Exact decimal seconds ("0.01", "1e-3", "120") to integer nanoseconds; false if the text is
+// not a number or is not a whole number of nanoseconds.
+bool parse_seconds_ns(const std::string& text, std::int64_t& ns);
+
+}  // namespace lifeline::master

@@ -1,0 +1,22 @@
+# lifeline_add_test(<name> SOURCES ... [LIBRARIES ...]): one GoogleTest executable.
+# Tests find the project's FMUs in LIFELINE_FMU_DIR and its binaries in LIFELINE_BIN_DIR.
+function(lifeline_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES;DEPENDS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main GTest::gmock ${ARG_LIBRARIES}
+                        lifeline_warnings)
+  target_compile_definitions(${name} PRIVATE
+    LIFELINE_FMU_DIR="${LIFELINE_FMU_DIR}"
+    LIFELINE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+    LIFELINE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  if(ARG_DEPENDS)
+    add_dependencies(${name} ${ARG_DEPENDS})
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+foreach(area sdk body_dynamics panel_logic devices master fmus scenarios)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
+    add_subdirectory(${area})
+  endif()
+endforeach()
