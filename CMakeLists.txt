@@ -33,6 +33,11 @@ endif()
 add_library(lifeline_warnings INTERFACE)
 target_compile_options(lifeline_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local
                                                    $<$<BOOL:${LIFELINE_WERROR}>:-Werror>)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 reports std::string concatenation at -O2/-O3 as overlapping memcpy (a false
+  # positive, GCC bug 105329).
+  target_compile_options(lifeline_warnings INTERFACE -Wno-restrict)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)

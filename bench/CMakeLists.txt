@@ -1,1 +1,8 @@
-# Benchmarks (Google Benchmark). Speed is measured here, never asserted in tests.
+# Benchmarks (Google Benchmark). Speed is measured here, never asserted in tests; report
+# ratios taken in one run (the machines are shared and noisy).
+add_executable(macro_step_bench macro_step_bench.cpp)
+target_link_libraries(macro_step_bench PRIVATE benchmark::benchmark lifeline_master
+                      body_dynamics_model lifeline_warnings)
+target_compile_definitions(macro_step_bench PRIVATE
+  LIFELINE_FMU_DIR="${LIFELINE_FMU_DIR}" LIFELINE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(macro_step_bench body_dynamics_fmu panel_logic_fmu devices_fmu)

@@ -10,6 +10,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "fmi2.h"
@@ -24,6 +25,7 @@ enum class Initial { none, exact, approx, calculated };
 std::string_view to_string(VarType t);
 std::string_view to_string(Causality c);
 std::string_view to_string(Variability v);
+std::string_view to_string(Initial i);  // "" for Initial::none
 
 struct ScalarVariable {
   std::string name;
@@ -31,17 +33,18 @@ struct ScalarVariable {
   VarType type = VarType::real;
   Causality causality = Causality::local;
   Variability variability = Variability::continuous;
-  Initial initial = Initial::none;
-  std::string unit;           // Real only; empty if none
+  Initial initial = Initial::none;  // as declared, else the standard's default for causality
+                                    // and variability; none for inputs and independent
+  std::string unit;                 // Real only; empty if none
   std::string description;
   std::optional<std::string> start;  // as written in the XML
-  int index = 0;              // 1-based position in ModelVariables (ModelStructure refers to it)
+  int index = 0;  // 1-based position in ModelVariables (ModelStructure refers to it)
 };
 
 struct OutputDependencies {
-  int index = 0;                 // of the output, 1-based
-  bool all = true;               // no `dependencies` attribute: depends on everything
-  std::vector<int> depends_on;   // 1-based indices, when !all
+  int index = 0;                // of the output, 1-based
+  bool all = true;              // no `dependencies` attribute: depends on everything
+  std::vector<int> depends_on;  // 1-based indices, when !all
 };
 
 struct ModelDescription {
@@ -51,6 +54,12 @@ struct ModelDescription {
   bool can_get_and_set_state = false;
   bool can_serialize_state = false;
   bool can_be_instantiated_only_once = false;
+  bool needs_execution_tool = false;
+  bool can_interpolate_inputs = false;
+  bool can_run_asynchronously = false;  // canRunAsynchronuously, spelt so in the schema
+  bool can_not_use_memory_management = false;
+  bool provides_directional_derivative = false;
+  int max_output_derivative_order = 0;
   std::optional<double> start_time, stop_time, tolerance, step_size;  // DefaultExperiment
   std::vector<ScalarVariable> variables;
   std::vector<OutputDependencies> outputs;
@@ -67,6 +76,12 @@ struct ImportError : std::runtime_error {
 };
 
 ModelDescription parse_model_description(const std::filesystem::path& xml_file);
+// The same from text in memory; messages start with display_name ("x.fmu: modelDescription.xml").
+ModelDescription parse_model_description_text(std::string_view xml,
+                                              const std::string& display_name);
+// modelDescription.xml of an FMU archive (or unpacked folder), without unpacking or loading
+// anything else: enough to describe an FMU that has no binary for this platform.
+ModelDescription read_model_description(const std::filesystem::path& fmu_file);
 
 // All 34 functions, resolved with dlsym.
 struct Fmi2Api {
@@ -88,13 +103,18 @@ class Fmu {
   const ModelDescription& description() const { return description_; }
   const Fmi2Api& api() const { return api_; }
   std::string resource_uri() const;  // file:///.../resources
+  // The folder the FMU was loaded from: the temporary unpacked copy, or the folder given.
+  const std::filesystem::path& directory() const { return unpack_dir_; }
 
  private:
+  friend class FmuInstance;
   Fmu() = default;
   std::filesystem::path file_, unpack_dir_;
   ModelDescription description_;
   Fmi2Api api_;
   void* library_ = nullptr;
+  bool owns_unpack_dir_ = false;  // false when loaded from an unpacked folder
+  int live_instances_ = 0;        // for canBeInstantiatedOnlyOncePerProcess
 };
 
 // A message an FMU logged: where it came from and what it said.
@@ -157,13 +177,21 @@ class FmuInstance {
   static void logger(fmi2ComponentEnvironment env, fmi2String instance, fmi2Status status,
                      fmi2String category, fmi2String message, ...);
   [[noreturn]] void fail(const std::string& call, fmi2Status status);
+  // fail() for get/set calls: names the variables (and, for set, the values) in the message.
+  [[noreturn]] void fail_values(const char* call, char type, const fmi2ValueReference* vr,
+                                std::size_t n, const void* values, fmi2Status status);
   std::shared_ptr<Fmu> fmu_;
   std::string name_;
   FmuLogSink sink_;
   std::unique_ptr<fmi2CallbackFunctions> callbacks_;
   fmi2Component component_ = nullptr;
   bool initialized_ = false, terminated_ = false;
+  bool failed_ = false;  // an Error/Fatal came back: only FreeInstance is left (none after Fatal)
+  fmi2Status worst_ = fmi2OK;
   std::string last_error_;
+  std::string last_message_;  // last message of any status
+  // Sequence numbers of logged messages, to tell what a failing call logged itself.
+  std::uint64_t messages_logged_ = 0, last_error_seq_ = 0, call_mark_ = 0;
 };
 
 }  // namespace lifeline::master

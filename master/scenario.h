@@ -18,29 +18,34 @@ struct Mark {
   std::string file;
   int line = 0;
   int column = 0;
-  std::string str() const;  // "file:line:column"
+  std::string str() const;  // "file:line:column"; just "file" when line is 0 (no place)
 };
 
 // what() is "file:line:column: FIELD: message", e.g.
 //   "drill.yaml:12:5: components.body.rate: expected a positive integer, got 'fast'".
+// FIELD is a path of keys and 0-based list positions ("connections[2].to"); it is empty
+// (and left out of what()) for problems with the file as a whole: unreadable (line 0),
+// YAML syntax, not one mapping, or an unknown top-level key.
 struct ScenarioError : std::runtime_error {
   ScenarioError(const Mark& mark, const std::string& field, const std::string& message);
   Mark mark;
   std::string field;
+  std::string message;  // the message alone, without place and field
 };
 
 // A parameter value as written; its FMI type comes from the FMU's modelDescription.
 struct ParameterValue {
   std::string name;
   std::string text;  // the YAML scalar
-  Mark mark;
+  Mark mark;         // of the name (the key)
+  Mark value_mark;   // of the value
 };
 
 struct ComponentSpec {
-  std::string name;        // unique in the scenario, no dots
-  std::string fmu;         // as written: a project component ("body_dynamics") or a path
+  std::string name;                // unique in the scenario, no dots
+  std::string fmu;                 // as written: a project component ("body_dynamics") or a path
   std::filesystem::path fmu_path;  // resolved against the scenario's folder; empty if built-in
-  int rate = 1;            // rate divider k: steps every k-th macro-step with k times the step
+  int rate = 1;  // rate divider k: steps every k-th macro-step with k times the step
   std::vector<ParameterValue> parameters;
   Mark mark;
   Mark fmu_mark;
@@ -77,10 +82,10 @@ struct RecordSpec {
 };
 
 struct DrillEvent {
-  double at = 0;         // s
-  std::string reading;   // a panel reading of ICD.md, e.g. "aah_button"
+  double at = 0;        // s
+  std::string reading;  // a panel reading of ICD.md, e.g. "aah_button"
   double value = 0;
-  double duration = 0;   // s; "press: X, for: D" is value 1 for D seconds
+  double duration = 0;  // s; "press: X, for: D" is value 1 for D seconds
   Mark mark;
 };
 
@@ -101,11 +106,11 @@ enum class MetricKind {
 struct Metric {
   std::string name;
   MetricKind kind = MetricKind::final;
-  std::vector<Endpoint> of;     // one or more variables
-  bool norm = false;            // use the Euclidean norm of (of - center)
-  std::vector<double> center;   // empty, or one per variable
-  double within = 0;            // settle only
-  std::string unit;             // for the report
+  std::vector<Endpoint> of;    // one or more variables
+  bool norm = false;           // use the Euclidean norm of (of - center)
+  std::vector<double> center;  // empty, or one per variable
+  double within = 0;           // settle only
+  std::string unit;            // for the report
   Mark mark;
 };
 

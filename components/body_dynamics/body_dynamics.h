@@ -4,6 +4,9 @@
 // station's local orbital frame are added to (8). Plain C++: no FMI here.
 #pragma once
 
+#include <cstdint>
+#include <string>
+
 #include <Eigen/Geometry>
 
 namespace lifeline::body_dynamics {
@@ -21,15 +24,15 @@ Integrator parse_integrator(const std::string& name);
 
 // Immutable during a run (MuJoCo's mjModel).
 struct Parameters {
-  double mass = 270.0;                  // kg, m of (8)
-  Vec3 inertia{80.0, 90.0, 25.0};       // kg m^2, principal moments I_x, I_y, I_z of (9)
-  Vec3 r0 = Vec3::Zero();               // m, WCS
-  Vec3 v0 = Vec3::Zero();               // m/s, WCS
-  Quat q0 = Quat::Identity();           // LCS -> WCS; normalised by initial_state
-  Vec3 omega0 = Vec3::Zero();           // rad/s, LCS
-  double orbit_n = 0.0;                 // rad/s, mean motion; 0 = free space as in the paper
+  double mass = 270.0;             // kg, m of (8)
+  Vec3 inertia{80.0, 90.0, 25.0};  // kg m^2, principal moments I_x, I_y, I_z of (9)
+  Vec3 r0 = Vec3::Zero();          // m, WCS
+  Vec3 v0 = Vec3::Zero();          // m/s, WCS
+  Quat q0 = Quat::Identity();      // LCS -> WCS; normalised by initial_state
+  Vec3 omega0 = Vec3::Zero();      // rad/s, LCS
+  double orbit_n = 0.0;            // rad/s, mean motion; 0 = free space as in the paper
   Integrator integrator = Integrator::rk4;
-  double max_step = 1e-3;               // s: a macro-step is cut into equal sub-steps <= this
+  double max_step = 1e-3;  // s: a macro-step is cut into equal sub-steps <= this
 };
 
 // Throws std::invalid_argument with the name of the offending parameter (for example
@@ -56,7 +59,24 @@ State initial_state(const Parameters& p);  // validates p
 // Allocates nothing.
 void step(const Parameters& p, State& s, const Inputs& u, double h);
 
-double kinetic_energy(const Parameters& p, const State& s);           // J
-Vec3 angular_momentum_wcs(const Parameters& p, const State& s);       // N m s, R (I omega)
+// Number of equal sub-steps step() cuts h into: ceil(h / p.max_step), where a ratio within a
+// relative 1e-9 above an integer (rounding, as in 0.3 / 0.1) does not add a step. 0 (step does
+// nothing) when h is not positive and finite.
+std::int64_t substep_count(const Parameters& p, double h);
+
+// The right-hand side of (8), (9) and the attitude kinematics q' = 1/2 q (x) (0, omega), plus
+// the Clohessy-Wiltshire terms when p.orbit_n > 0. q_dot holds the four coefficients of dq/dt
+// (not a rotation). Both integrators evaluate exactly this; exposed for tests and for reference
+// integrators (CVODE).
+struct Derivative {
+  Vec3 r_dot = Vec3::Zero();       // m/s, WCS
+  Vec3 v_dot = Vec3::Zero();       // m/s^2, WCS
+  Quat q_dot{0.0, 0.0, 0.0, 0.0};  // 1/s
+  Vec3 omega_dot = Vec3::Zero();   // rad/s^2, LCS
+};
+Derivative derivative(const Parameters& p, const State& s, const Inputs& u);
+
+double kinetic_energy(const Parameters& p, const State& s);      // J
+Vec3 angular_momentum_wcs(const Parameters& p, const State& s);  // N m s, R (I omega)
 
 }  // namespace lifeline::body_dynamics

@@ -37,6 +37,11 @@ enum class Feedthrough {
   inputs,  // may depend on every input (logic blocks)
 };
 
+// The modelDescription.xml spelling: "parameter", "tunable", "Real", ...
+const char* to_string(Causality c);
+const char* to_string(Variability v);
+const char* to_string(Type t);
+
 using Value = std::variant<double, int, bool, std::string>;
 using Binding = std::variant<double*, int*, bool*, std::string*>;
 
@@ -47,10 +52,10 @@ struct Variable {
   Variability variability = Variability::continuous;
   std::string unit;
   std::string description;
-  Value start;                       // written at instantiation and Reset
-  std::optional<double> min, max;    // Real and Integer only
+  Value start;                                  // written at instantiation and Reset
+  std::optional<double> min, max;               // Real and Integer only
   Feedthrough feedthrough = Feedthrough::none;  // outputs only
-  Binding value;                     // where the value lives
+  Binding value;                                // where the value lives
 };
 
 // The declaration table. Value references are the declaration order (0, 1, 2, ...).
@@ -85,7 +90,8 @@ class Ports {
   std::vector<Variable>& variables() { return variables_; }
 
  private:
-  Variable& add(Variable v);
+  void add(std::string name, Causality c, Variability var, std::string unit,
+           std::string description, Value start, Binding value, Feedthrough f);
   std::vector<Variable> variables_;
 };
 
@@ -141,7 +147,7 @@ std::string guid_of(const Identity& id, const std::vector<Variable>& vars);
 
 }  // namespace lifeline::sdk
 
-#define LIFELINE_COMPONENT(ComponentClass)                           \
+#define LIFELINE_COMPONENT(ComponentClass)                                    \
   std::unique_ptr<lifeline::sdk::Component> lifeline::sdk::make_component() { \
-    return std::make_unique<ComponentClass>();                       \
+    return std::make_unique<ComponentClass>();                                \
   }

@@ -54,12 +54,11 @@ typedef enum {
 
 /* 2.1.5 Callbacks: the environment's logger and memory manager, in the standard's order. */
 typedef void (*fmi2CallbackLogger)(fmi2ComponentEnvironment componentEnvironment,
-                                   fmi2String instanceName, fmi2Status status,
-                                   fmi2String category, fmi2String message, ...);
+                                   fmi2String instanceName, fmi2Status status, fmi2String category,
+                                   fmi2String message, ...);
 typedef void* (*fmi2CallbackAllocateMemory)(size_t nobj, size_t size);
 typedef void (*fmi2CallbackFreeMemory)(void* obj);
-typedef void (*fmi2StepFinished)(fmi2ComponentEnvironment componentEnvironment,
-                                 fmi2Status status);
+typedef void (*fmi2StepFinished)(fmi2ComponentEnvironment componentEnvironment, fmi2Status status);
 
 typedef struct {
   const fmi2CallbackLogger logger;
@@ -72,8 +71,8 @@ typedef struct {
 /* Function types: common functions (2.1), then co-simulation functions (4.2). */
 typedef const char* fmi2GetTypesPlatformTYPE(void);
 typedef const char* fmi2GetVersionTYPE(void);
-typedef fmi2Status fmi2SetDebugLoggingTYPE(fmi2Component, fmi2Boolean loggingOn,
-                                           size_t nCategories, const fmi2String categories[]);
+typedef fmi2Status fmi2SetDebugLoggingTYPE(fmi2Component, fmi2Boolean loggingOn, size_t nCategories,
+                                           const fmi2String categories[]);
 typedef fmi2Component fmi2InstantiateTYPE(fmi2String instanceName, fmi2Type fmuType,
                                           fmi2String fmuGUID, fmi2String fmuResourceLocation,
                                           const fmi2CallbackFunctions* functions,
@@ -111,10 +110,12 @@ typedef fmi2Status fmi2SerializeFMUstateTYPE(fmi2Component, fmi2FMUstate FMUstat
                                              fmi2Byte serializedState[], size_t size);
 typedef fmi2Status fmi2DeSerializeFMUstateTYPE(fmi2Component, const fmi2Byte serializedState[],
                                                size_t size, fmi2FMUstate* FMUstate);
-typedef fmi2Status fmi2GetDirectionalDerivativeTYPE(
-    fmi2Component, const fmi2ValueReference vUnknown_ref[], size_t nUnknown,
-    const fmi2ValueReference vKnown_ref[], size_t nKnown, const fmi2Real dvKnown[],
-    fmi2Real dvUnknown[]);
+typedef fmi2Status fmi2GetDirectionalDerivativeTYPE(fmi2Component,
+                                                    const fmi2ValueReference vUnknown_ref[],
+                                                    size_t nUnknown,
+                                                    const fmi2ValueReference vKnown_ref[],
+                                                    size_t nKnown, const fmi2Real dvKnown[],
+                                                    fmi2Real dvUnknown[]);
 
 typedef fmi2Status fmi2SetRealInputDerivativesTYPE(fmi2Component, const fmi2ValueReference vr[],
                                                    size_t nvr, const fmi2Integer order[],
@@ -127,8 +128,7 @@ typedef fmi2Status fmi2DoStepTYPE(fmi2Component, fmi2Real currentCommunicationPo
                                   fmi2Boolean noSetFMUStatePriorToCurrentPoint);
 typedef fmi2Status fmi2CancelStepTYPE(fmi2Component);
 typedef fmi2Status fmi2GetStatusTYPE(fmi2Component, const fmi2StatusKind s, fmi2Status* value);
-typedef fmi2Status fmi2GetRealStatusTYPE(fmi2Component, const fmi2StatusKind s,
-                                         fmi2Real* value);
+typedef fmi2Status fmi2GetRealStatusTYPE(fmi2Component, const fmi2StatusKind s, fmi2Real* value);
 typedef fmi2Status fmi2GetIntegerStatusTYPE(fmi2Component, const fmi2StatusKind s,
                                             fmi2Integer* value);
 typedef fmi2Status fmi2GetBooleanStatusTYPE(fmi2Component, const fmi2StatusKind s,

@@ -1,0 +1,201 @@
+// modelDescription.xml, generated from a component's declaration (FMI 2.0.4 section 2.2).
+#include <charconv>
+#include <cstdint>
+#include <cstdio>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include "component.h"
+
+namespace lifeline::sdk {
+
+namespace {
+
+std::string escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+// The shortest text that reads back as the same double.
+std::string real_text(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+// SI base-unit exponents of the units the components use, for <UnitDefinitions>.
+struct BaseUnit {
+  int kg = 0, m = 0, s = 0, rad = 0;
+};
+const std::map<std::string, BaseUnit>& known_units() {
+  static const std::map<std::string, BaseUnit> units{
+      {"m", {0, 1, 0, 0}},   {"m/s", {0, 1, -1, 0}}, {"m/s2", {0, 1, -2, 0}},
+      {"s", {0, 0, 1, 0}},   {"kg", {1, 0, 0, 0}},   {"kg.m2", {1, 2, 0, 0}},
+      {"N", {1, 1, -2, 0}},  {"N.m", {1, 2, -2, 0}}, {"N.m.s", {1, 2, -1, 0}},
+      {"J", {1, 2, -2, 0}},  {"rad", {0, 0, 0, 1}},  {"rad/s", {0, 0, -1, 1}},
+      {"Hz", {0, 0, -1, 0}}, {"1/s", {0, 0, -1, 0}}, {"rad/s2", {0, 0, -2, 1}},
+  };
+  return units;
+}
+
+std::string start_text(const Value& v) {
+  return std::visit(
+      [](const auto& x) -> std::string {
+        using T = std::decay_t<decltype(x)>;
+        if constexpr (std::is_same_v<T, double>)
+          return real_text(x);
+        else if constexpr (std::is_same_v<T, int>)
+          return std::to_string(x);
+        else if constexpr (std::is_same_v<T, bool>)
+          return x ? "true" : "false";
+        else
+          return escape(x);
+      },
+      v);
+}
+
+}  // namespace
+
+std::string guid_of(const Identity& id, const std::vector<Variable>& vars) {
+  // Two FNV-1a hashes with different offsets over everything an importer relies on.
+  std::uint64_t a = 1469598103934665603ull, b = 0x84222325cbf29ce4ull;
+  auto feed = [&](const std::string& s) {
+    for (unsigned char c : s) {
+      a = (a ^ c) * 1099511628211ull;
+      b = (b ^ c) * 0x100000001b3ull + 0x9e3779b97f4a7c15ull;
+    }
+    a = (a ^ 0xff) * 1099511628211ull;
+  };
+  feed(id.model_identifier);
+  for (const auto& v : vars) {
+    feed(v.name);
+    feed(to_string(v.type));
+    feed(to_string(v.causality));
+    feed(to_string(v.variability));
+    feed(v.unit);
+    feed(v.feedthrough == Feedthrough::inputs ? "ft" : "");
+  }
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "{%08x-%04x-%04x-%04x-%012llx}", static_cast<unsigned>(a >> 32),
+                static_cast<unsigned>((a >> 16) & 0xffff), static_cast<unsigned>(a & 0xffff),
+                static_cast<unsigned>(b >> 48),
+                static_cast<unsigned long long>(b & 0xffffffffffffull));
+  return buf;
+}
+
+std::string model_description_xml(Component& c) {
+  Ports ports;
+  c.declare(ports);
+  const Identity id = c.identity();
+  const auto& vars = ports.variables();
+
+  std::ostringstream x;
+  x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  x << "<fmiModelDescription fmiVersion=\"2.0\" modelName=\"" << escape(id.model_identifier)
+    << "\" guid=\"" << guid_of(id, vars) << "\" description=\"" << escape(id.description)
+    << "\" generationTool=\"Lifeline component SDK\" variableNamingConvention=\"structured\" "
+       "numberOfEventIndicators=\"0\">\n";
+  x << "  <CoSimulation modelIdentifier=\"" << escape(id.model_identifier)
+    << "\" canHandleVariableCommunicationStepSize=\"true\" canGetAndSetFMUstate=\"true\" "
+       "canSerializeFMUstate=\"true\" canNotUseMemoryManagementFunctions=\"true\" "
+       "canInterpolateInputs=\"false\" maxOutputDerivativeOrder=\"0\" "
+       "providesDirectionalDerivative=\"false\"/>\n";
+
+  std::set<std::string> units;
+  for (const auto& v : vars)
+    if (!v.unit.empty()) units.insert(v.unit);
+  if (!units.empty()) {
+    x << "  <UnitDefinitions>\n";
+    for (const auto& u : units) {
+      x << "    <Unit name=\"" << escape(u) << "\">";
+      auto it = known_units().find(u);
+      if (it != known_units().end()) {
+        const BaseUnit& b = it->second;
+        x << "<BaseUnit";
+        if (b.kg) x << " kg=\"" << b.kg << "\"";
+        if (b.m) x << " m=\"" << b.m << "\"";
+        if (b.s) x << " s=\"" << b.s << "\"";
+        if (b.rad) x << " rad=\"" << b.rad << "\"";
+        x << "/>";
+      }
+      x << "</Unit>\n";
+    }
+    x << "  </UnitDefinitions>\n";
+  }
+
+  x << "  <LogCategories>\n"
+       "    <Category name=\"logStatusWarning\"/>\n"
+       "    <Category name=\"logStatusDiscard\"/>\n"
+       "    <Category name=\"logStatusError\"/>\n"
+       "    <Category name=\"logStatusFatal\"/>\n"
+       "    <Category name=\"logAll\"/>\n"
+       "  </LogCategories>\n";
+  const DefaultExperiment& de = id.default_experiment;
+  x << "  <DefaultExperiment startTime=\"" << real_text(de.start_time) << "\" stopTime=\""
+    << real_text(de.stop_time) << "\" tolerance=\"" << real_text(de.tolerance) << "\" stepSize=\""
+    << real_text(de.step_size) << "\"/>\n";
+
+  x << "  <ModelVariables>\n";
+  for (size_t i = 0; i < vars.size(); ++i) {
+    const Variable& v = vars[i];
+    x << "    <!-- index " << i + 1 << " -->\n";
+    x << "    <ScalarVariable name=\"" << escape(v.name) << "\" valueReference=\"" << i
+      << "\" causality=\"" << to_string(v.causality) << "\" variability=\""
+      << to_string(v.variability) << "\"";
+    // Parameters are initial="exact" with a start; inputs have a start and no initial;
+    // outputs and locals are calculated from the state, so they carry no start.
+    const bool has_start = v.causality == Causality::parameter || v.causality == Causality::input;
+    if (v.causality == Causality::parameter) x << " initial=\"exact\"";
+    if (v.causality == Causality::output || v.causality == Causality::local)
+      x << " initial=\"calculated\"";
+    if (!v.description.empty()) x << " description=\"" << escape(v.description) << "\"";
+    x << ">\n      <" << to_string(v.type);
+    if (v.type == Type::real && !v.unit.empty()) x << " unit=\"" << escape(v.unit) << "\"";
+    if (v.min) x << " min=\"" << real_text(*v.min) << "\"";
+    if (v.max) x << " max=\"" << real_text(*v.max) << "\"";
+    if (has_start) x << " start=\"" << start_text(v.start) << "\"";
+    x << "/>\n    </ScalarVariable>\n";
+  }
+  x << "  </ModelVariables>\n";
+
+  std::string inputs;
+  for (size_t i = 0; i < vars.size(); ++i)
+    if (vars[i].causality == Causality::input) {
+      if (!inputs.empty()) inputs += ' ';
+      inputs += std::to_string(i + 1);
+    }
+  x << "  <ModelStructure>\n    <Outputs>\n";
+  for (size_t i = 0; i < vars.size(); ++i) {
+    if (vars[i].causality != Causality::output) continue;
+    x << "      <Unknown index=\"" << i + 1 << "\" dependencies=\""
+      << (vars[i].feedthrough == Feedthrough::inputs ? inputs : "") << "\"/>\n";
+  }
+  x << "    </Outputs>\n    <InitialUnknowns>\n";
+  for (size_t i = 0; i < vars.size(); ++i)
+    if (vars[i].causality == Causality::output) x << "      <Unknown index=\"" << i + 1 << "\"/>\n";
+  x << "    </InitialUnknowns>\n  </ModelStructure>\n";
+  x << "</fmiModelDescription>\n";
+  return x.str();
+}
+
+}  // namespace lifeline::sdk

@@ -13,10 +13,8 @@ int main(int argc, char** argv) {
       "or simulate one FMU on its own (simulate)."};
   app.require_subcommand(1);
   int exit_code = 0;
-#ifdef LIFELINE_HAVE_RUN
   lifeline::cli::add_run_command(app, exit_code);
   lifeline::cli::add_check_command(app, exit_code);
-#endif
   lifeline::cli::add_describe_command(app, exit_code);
   lifeline::cli::add_simulate_command(app, exit_code);
   try {

@@ -1,0 +1,49 @@
+// lifeline check FILE.yaml: everything `run` checks before the first step, and nothing else.
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "co_simulation.h"
+#include "commands.h"
+#include "run_setup.h"
+#include "scenario.h"
+#include "wiring.h"
+
+namespace lifeline::cli {
+
+void add_check_command(CLI::App& app, int& exit_code) {
+  auto* cmd = app.add_subcommand(
+      "check",
+      "Validate a scenario without running it: the file, its FMUs, parameters, connections, "
+      "drill and metrics, and the components' initialisation. Exit status 0 if valid, 2 if not.");
+  auto file = std::make_shared<std::string>();
+  cmd->add_option("FILE", *file, "scenario file (YAML)")->required();
+  cmd->callback([file, &exit_code] {
+    std::error_code ec;
+    const auto tmp =
+        std::filesystem::temp_directory_path() / ("lifeline-check-" + std::to_string(::getpid()));
+    try {
+      const master::Scenario scenario = master::load_scenario(*file);
+      std::filesystem::create_directories(tmp);
+      master::Plan plan = prepare_plan(scenario, tmp / "drill.script");
+      auto log = spdlog::default_logger();
+      master::CoSimulation sim(scenario, plan, fmu_log_sink(log));
+      sim.initialize();
+      std::string order;
+      for (int c : plan.order) order += (order.empty() ? "" : ", ") + plan.components[c].name;
+      std::printf(
+          "%s: valid: %zu components, %zu connections, %zu recorded columns; "
+          "Gauss-Seidel order: %s\n",
+          file->c_str(), plan.components.size(), plan.links.size(), plan.recorded.size(),
+          order.c_str());
+      exit_code = 0;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "error: %s\n", e.what());
+      exit_code = 2;
+    }
+    std::filesystem::remove_all(tmp, ec);
+  });
+}
+
+}  // namespace lifeline::cli

@@ -1,0 +1,115 @@
+// lifeline run FILE.yaml: a drill or study from its scenario, results and report on disk.
+#include <spdlog/sinks/basic_file_sink.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <iostream>
+
+#include "co_simulation.h"
+#include "commands.h"
+#include "drill_report.h"
+#include "run_setup.h"
+#include "scenario.h"
+#include "wiring.h"
+
+namespace lifeline::cli {
+
+namespace {
+
+std::filesystem::path default_output_dir(const master::Scenario& s) {
+  const std::time_t now = std::time(nullptr);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
+  std::filesystem::path dir = std::filesystem::path("results") / (s.name + "-" + stamp);
+  for (int i = 2; std::filesystem::exists(dir); ++i)
+    dir = std::filesystem::path("results") / (s.name + "-" + stamp + "-" + std::to_string(i));
+  return dir;
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app, int& exit_code) {
+  auto* cmd = app.add_subcommand(
+      "run",
+      "Run a scenario: results.csv, report.txt, run.log and the drill script in the output "
+      "folder.\nExit status: 0 passed (or no criteria), 1 the drill failed its criteria, 2 the "
+      "scenario or an FMU is invalid, 3 the run was aborted by a component failure.");
+  struct Options {
+    std::string file, output_dir, log_level = "info";
+    bool realtime = false, no_progress = false;
+    double speed = 1.0;
+  };
+  auto o = std::make_shared<Options>();
+  cmd->add_option("FILE", o->file, "scenario file (YAML)")->required();
+  cmd->add_option("--output-dir,-o", o->output_dir,
+                  "folder for the results (default: results/<scenario>-<date>-<time>)");
+  cmd->add_flag("--realtime", o->realtime, "pace the run against the wall clock");
+  cmd->add_option("--speed", o->speed, "with --realtime: simulated seconds per wall second")
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--no-progress", o->no_progress, "no progress line even on a terminal");
+  cmd->add_option("--log-level", o->log_level, "trace, debug, info, warn, error")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
+  cmd->callback([o, &exit_code] {
+    master::Scenario scenario;
+    try {
+      scenario = master::load_scenario(o->file);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "error: %s\n", e.what());
+      exit_code = 2;
+      return;
+    }
+    const std::filesystem::path dir =
+        o->output_dir.empty() ? default_output_dir(scenario) : std::filesystem::path(o->output_dir);
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) {
+      std::fprintf(stderr, "error: cannot create %s: %s\n", dir.c_str(), ec.message().c_str());
+      exit_code = 2;
+      return;
+    }
+    auto log = make_run_log(dir / "run.log", o->log_level);
+
+    std::optional<master::Plan> plan;
+    std::unique_ptr<master::CoSimulation> sim;
+    try {
+      plan = prepare_plan(scenario, dir / "drill.script");
+      sim = std::make_unique<master::CoSimulation>(scenario, *plan, fmu_log_sink(log));
+      sim->initialize();
+    } catch (const std::exception& e) {
+      log->error("{}", e.what());
+      exit_code = 2;
+      return;
+    }
+    log->info("{}: {} components, {} connections, {} steps of {} s, {}", scenario.name,
+              plan->components.size(), plan->links.size(),
+              (scenario.time.stop_ns - scenario.time.start_ns) / scenario.time.step_ns,
+              master::format_time_ns(scenario.time.step_ns),
+              scenario.algorithm == master::Algorithm::jacobi ? "Jacobi" : "Gauss-Seidel");
+
+    master::ResultWriter results(dir / "results.csv", sim->column_names());
+    master::DrillScore score(scenario, *plan, *sim);
+    master::RunOptions options;
+    options.realtime = o->realtime;
+    options.speed = o->speed;
+    options.progress = !o->no_progress && ::isatty(STDERR_FILENO);
+    const master::RunSummary summary =
+        sim->run(results, options, [&](std::int64_t t, std::int64_t h) { score.observe(t, h); });
+    if (summary.failed)
+      log->error("{}", summary.failure);
+    else if (summary.ended_by_component)
+      log->warn("{}", summary.failure);
+
+    const std::string report =
+        master::drill_report(scenario, score, summary, (dir / "results.csv").string());
+    std::ofstream(dir / "report.txt") << report;
+    std::cout << report << std::flush;
+    exit_code = summary.failed ? 3 : (score.passed() ? 0 : 1);
+  });
+}
+
+}  // namespace lifeline::cli

@@ -1,0 +1,338 @@
+#include "co_simulation.h"
+
+#include <time.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <thread>
+
+namespace lifeline::master {
+
+namespace {
+
+double now_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+double seconds(std::int64_t ns) {
+  return static_cast<double>(ns) / 1e9;
+}
+
+bool is_boolean(const ScalarVariable& v) {
+  return v.type == VarType::boolean;
+}
+bool is_integer(const ScalarVariable& v) {
+  return v.type == VarType::integer || v.type == VarType::enumeration;
+}
+
+}  // namespace
+
+// What one component reads and writes each step, resolved to value references and slots
+// once, so the per-step path does no lookups and no allocation.
+struct CoSimulation::Exchange {
+  std::vector<fmi2ValueReference> out_real, out_int, out_bool;
+  size_t real_begin = 0, int_begin = 0, bool_begin = 0;
+  std::vector<fmi2ValueReference> in_real, in_int, in_bool;
+  std::vector<const double*> in_real_src;
+  std::vector<const int*> in_int_src, in_bool_src;
+  std::vector<double> in_real_buf;
+  std::vector<int> in_int_buf, in_bool_buf;
+};
+
+CoSimulation::CoSimulation(const Scenario& scenario, Plan& plan, FmuLogSink sink)
+    : scenario_(scenario), plan_(plan), sink_(std::move(sink)) {
+  const size_t n = plan_.components.size();
+  exchange_.resize(n);
+  // Slots: every non-String output of every component, contiguous per component and type,
+  // so one fmi2Get call per type fills them.
+  size_t reals = 0, ints = 0;
+  std::map<std::pair<int, fmi2ValueReference>, size_t> real_slot, int_slot;
+  for (size_t c = 0; c < n; ++c) {
+    Exchange& x = exchange_[c];
+    const auto& vars = plan_.components[c].fmu->description().variables;
+    x.real_begin = reals;
+    for (const auto& v : vars)
+      if (v.causality == Causality::output && v.type == VarType::real) {
+        real_slot[{static_cast<int>(c), v.vr}] = reals++;
+        x.out_real.push_back(v.vr);
+      }
+    x.int_begin = ints;
+    for (const auto& v : vars)
+      if (v.causality == Causality::output && is_integer(v)) {
+        int_slot[{static_cast<int>(c), v.vr}] = ints++;
+        x.out_int.push_back(v.vr);
+      }
+    x.bool_begin = ints;
+    for (const auto& v : vars)
+      if (v.causality == Causality::output && is_boolean(v)) {
+        int_slot[{static_cast<int>(c), v.vr}] = ints++;
+        x.out_bool.push_back(v.vr);
+      }
+  }
+  reals_.assign(reals, 0.0);
+  integers_.assign(ints, 0);
+  for (const auto& l : plan_.links) {
+    Exchange& x = exchange_[l.to.component];
+    const auto key = std::make_pair(l.from.component, l.from.variable->vr);
+    if (l.from.variable->type == VarType::real) {
+      x.in_real.push_back(l.to.variable->vr);
+      x.in_real_src.push_back(&reals_[real_slot.at(key)]);
+    } else if (is_boolean(*l.from.variable)) {
+      x.in_bool.push_back(l.to.variable->vr);
+      x.in_bool_src.push_back(&integers_[int_slot.at(key)]);
+    } else {
+      x.in_int.push_back(l.to.variable->vr);
+      x.in_int_src.push_back(&integers_[int_slot.at(key)]);
+    }
+  }
+  for (auto& x : exchange_) {
+    x.in_real_buf.resize(x.in_real.size());
+    x.in_int_buf.resize(x.in_int.size());
+    x.in_bool_buf.resize(x.in_bool.size());
+  }
+  for (const auto& r : plan_.recorded) recorded_.push_back(source(r));
+  row_.resize(recorded_.size());
+}
+
+CoSimulation::~CoSimulation() = default;
+
+ValueSource CoSimulation::source(const VariableRef& v) const {
+  const Exchange& x = exchange_[v.component];
+  const auto& vars = plan_.components[v.component].fmu->description().variables;
+  size_t real = x.real_begin, integer = x.int_begin, boolean = x.bool_begin;
+  for (const auto& var : vars) {
+    if (var.causality != Causality::output) continue;
+    const bool same = &var == v.variable || var.vr == v.variable->vr;
+    if (var.type == VarType::real) {
+      if (same && v.variable->type == VarType::real) return {&reals_[real], nullptr};
+      ++real;
+    } else if (is_integer(var)) {
+      if (same && is_integer(*v.variable)) return {nullptr, &integers_[integer]};
+      ++integer;
+    } else if (is_boolean(var)) {
+      if (same && is_boolean(*v.variable)) return {nullptr, &integers_[boolean]};
+      ++boolean;
+    }
+  }
+  throw std::logic_error("not an output in the exchange: " + v.variable->name);
+}
+
+std::vector<std::string> CoSimulation::column_names() const {
+  std::vector<std::string> names;
+  const auto comps = plan_.names();
+  for (const auto& r : plan_.recorded) names.push_back(r.str(comps));
+  return names;
+}
+
+void CoSimulation::set_inputs(int c) {
+  Exchange& x = exchange_[c];
+  FmuInstance& fmu = *instances_[c];
+  for (size_t i = 0; i < x.in_real.size(); ++i) x.in_real_buf[i] = *x.in_real_src[i];
+  for (size_t i = 0; i < x.in_int.size(); ++i) x.in_int_buf[i] = *x.in_int_src[i];
+  for (size_t i = 0; i < x.in_bool.size(); ++i) x.in_bool_buf[i] = *x.in_bool_src[i];
+  if (!x.in_real.empty()) fmu.set_real(x.in_real.data(), x.in_real.size(), x.in_real_buf.data());
+  if (!x.in_int.empty()) fmu.set_integer(x.in_int.data(), x.in_int.size(), x.in_int_buf.data());
+  if (!x.in_bool.empty()) fmu.set_boolean(x.in_bool.data(), x.in_bool.size(), x.in_bool_buf.data());
+}
+
+void CoSimulation::get_outputs(int c) {
+  Exchange& x = exchange_[c];
+  FmuInstance& fmu = *instances_[c];
+  if (!x.out_real.empty())
+    fmu.get_real(x.out_real.data(), x.out_real.size(), &reals_[x.real_begin]);
+  if (!x.out_int.empty())
+    fmu.get_integer(x.out_int.data(), x.out_int.size(), &integers_[x.int_begin]);
+  if (!x.out_bool.empty())
+    fmu.get_boolean(x.out_bool.data(), x.out_bool.size(), &integers_[x.bool_begin]);
+}
+
+void CoSimulation::record(ResultWriter& results, std::int64_t t_ns) {
+  for (size_t i = 0; i < recorded_.size(); ++i) row_[i] = recorded_[i].get();
+  results.write_row(t_ns, row_.data(), row_.size());
+}
+
+void CoSimulation::initialize() {
+  const double t0 = seconds(scenario_.time.start_ns);
+  const double t1 = seconds(scenario_.time.stop_ns);
+  for (const auto& c : plan_.components) {
+    auto inst = std::make_unique<FmuInstance>(c.fmu, c.name, sink_);
+    for (const auto& p : c.parameters) {
+      try {
+        inst->set_from_text(*p.variable, p.text);
+      } catch (const std::exception& e) {
+        throw ScenarioError(p.mark, "components." + c.name + ".parameters." + p.variable->name,
+                            e.what());
+      }
+    }
+    inst->setup_experiment(t0, t1, std::nullopt);
+    instances_.push_back(std::move(inst));
+  }
+  const int n = static_cast<int>(instances_.size());
+  for (auto& inst : instances_) inst->enter_initialization_mode();
+  // Consistent initial values (FMI 2.0 section 4.2.3): outputs from parameters and start
+  // values first, then propagated along the graph in Gauss-Seidel order, so that direct
+  // feedthrough outputs see their inputs' initial values.
+  for (int c = 0; c < n; ++c) get_outputs(c);
+  for (int c : plan_.order) {
+    set_inputs(c);
+    get_outputs(c);
+  }
+  for (auto& inst : instances_) inst->exit_initialization_mode();
+  for (int c : plan_.order) {
+    set_inputs(c);
+    get_outputs(c);
+  }
+}
+
+RunSummary CoSimulation::run(ResultWriter& results, const RunOptions& options,
+                             const StepObserver& observer) {
+  RunSummary summary;
+  const std::int64_t start = scenario_.time.start_ns, step = scenario_.time.step_ns;
+  const std::int64_t steps = (scenario_.time.stop_ns - start) / step;
+  summary.steps_planned = steps;
+  summary.realtime = options.realtime;
+  const int n = static_cast<int>(instances_.size());
+  for (const auto& c : plan_.components) summary.components.push_back({c.name, 0, 0, 0});
+
+  // Macro-step wall times for the percentiles; thinned on very long runs.
+  const std::int64_t keep_every = std::max<std::int64_t>(1, steps / 2'000'000);
+  std::vector<float> step_times;
+  step_times.reserve(static_cast<size_t>(steps / keep_every + 1));
+
+  const std::vector<int>& order = plan_.order;
+  std::vector<int> natural(n);
+  for (int c = 0; c < n; ++c) natural[c] = c;
+  const bool jacobi = scenario_.algorithm == Algorithm::jacobi;
+  const std::vector<int>& sequence = jacobi ? natural : order;
+
+  record(results, start);
+  if (observer) observer(start, 0);
+
+  const double wall0 = now_s();
+  double last_progress = wall0;
+  std::int64_t k = 0;
+  int current = -1;
+  try {
+    for (k = 0; k < steps; ++k) {
+      const double step_wall0 = now_s();
+      const std::int64_t t_ns = start + k * step;
+      auto steps_now = [&](int c) { return k % plan_.components[c].rate == 0; };
+      auto advance = [&](int c) {
+        current = c;
+        const std::int64_t span = std::min<std::int64_t>(plan_.components[c].rate, steps - k);
+        const double w0 = now_s();
+        const fmi2Status st = instances_[c]->do_step(seconds(t_ns), seconds(span * step));
+        const double dt = now_s() - w0;
+        auto& timing = summary.components[c];
+        ++timing.steps;
+        timing.total_s += dt;
+        timing.max_s = std::max(timing.max_s, dt);
+        return st;
+      };
+      fmi2Status worst = fmi2OK;
+      int discarded = -1;
+      if (jacobi) {
+        // Everyone steps on the outputs of the last communication point: set all, step all
+        // (independent, so they may run in parallel), then read all.
+        for (int c : sequence) {
+          if (!steps_now(c)) continue;
+          current = c;
+          set_inputs(c);
+        }
+        for (int c : sequence)
+          if (steps_now(c)) {
+            const fmi2Status st = advance(c);
+            if (st == fmi2Discard && discarded < 0) discarded = c;
+            worst = std::max(worst, st);
+          }
+        for (int c : sequence) {
+          if (!steps_now(c)) continue;
+          current = c;
+          get_outputs(c);
+        }
+      } else {
+        for (int c : sequence) {
+          if (!steps_now(c)) continue;
+          current = c;
+          set_inputs(c);
+          const fmi2Status st = advance(c);
+          if (st == fmi2Discard) {
+            discarded = c;
+            worst = st;
+            break;
+          }
+          get_outputs(c);
+        }
+      }
+      if (discarded >= 0) {
+        FmuInstance& inst = *instances_[discarded];
+        const auto terminated = inst.terminated_status();
+        const auto last = inst.last_successful_time();
+        char buf[256];
+        std::snprintf(buf, sizeof buf, " at step %lld (t = %s s)", static_cast<long long>(k),
+                      format_time_ns(t_ns).c_str());
+        if (terminated.value_or(false)) {
+          summary.ended_by_component = true;
+          summary.failure = "component '" + inst.name() + "' ended the simulation" + buf +
+                            (last ? " (last successful time " + std::to_string(*last) + " s)" : "");
+        } else {
+          summary.failed = true;
+          summary.failure = "component '" + inst.name() + "' returned fmi2Discard" + buf +
+                            ": the fixed-step master does not retry a step";
+        }
+        break;
+      }
+      const std::int64_t t_next = t_ns + step;
+      if ((k + 1) % scenario_.record.every == 0 || k + 1 == steps) record(results, t_next);
+      if (observer) observer(t_next, step);
+      ++summary.steps_done;
+
+      const double end = now_s();
+      if (k % keep_every == 0) step_times.push_back(static_cast<float>(end - step_wall0));
+      if (options.realtime) {
+        const double deadline = wall0 + seconds(t_next - start) / options.speed;
+        if (end > deadline) {
+          ++summary.overruns;
+        } else {
+          std::this_thread::sleep_for(std::chrono::duration<double>(deadline - end));
+        }
+      }
+      if (options.progress && end - last_progress > 0.2) {
+        last_progress = end;
+        std::fprintf(stderr, "\r  t = %9.3f / %.3f s   %5.1f%%   RTF %.1f   ", seconds(t_next),
+                     seconds(scenario_.time.stop_ns),
+                     100.0 * static_cast<double>(k + 1) / static_cast<double>(steps),
+                     seconds(t_next - start) / (end - wall0));
+      }
+    }
+  } catch (const std::exception& e) {
+    summary.failed = true;
+    const std::int64_t t_ns = start + k * step;
+    summary.failure = "component '" + (current >= 0 ? plan_.components[current].name : "?") +
+                      "' failed at step " + std::to_string(k) + " (t = " + format_time_ns(t_ns) +
+                      " s): " + e.what();
+  }
+  if (options.progress) std::fprintf(stderr, "\r%78s\r", "");
+
+  summary.wall_s = now_s() - wall0;
+  summary.simulated_s = seconds(summary.steps_done * step);
+  summary.real_time_factor = summary.wall_s > 0 ? summary.simulated_s / summary.wall_s : 0;
+  if (!step_times.empty()) {
+    std::sort(step_times.begin(), step_times.end());
+    auto pct = [&](double p) {
+      return static_cast<double>(step_times[std::min(
+          step_times.size() - 1, static_cast<size_t>(p * static_cast<double>(step_times.size())))]);
+    };
+    summary.step_p50_s = pct(0.5);
+    summary.step_p99_s = pct(0.99);
+    summary.step_max_s = static_cast<double>(step_times.back());
+  }
+  return summary;
+}
+
+}  // namespace lifeline::master

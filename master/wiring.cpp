@@ -1,0 +1,352 @@
+#include "wiring.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <map>
+
+namespace lifeline::master {
+
+namespace {
+
+std::string describe_component(const ComponentPlan& c) {
+  return "'" + c.name + "' (" + c.fmu->description().model_name + ")";
+}
+
+bool is_member_of(const std::string& name, const std::string& prefix) {
+  return name.size() > prefix.size() && name.compare(0, prefix.size(), prefix) == 0 &&
+         (name[prefix.size()] == '.' || name[prefix.size()] == '[');
+}
+
+// An endpoint names one variable or, as a structured prefix, all its members.
+std::vector<const ScalarVariable*> resolve(const ComponentPlan& c, const Endpoint& e,
+                                           const std::string& field) {
+  const ModelDescription& md = c.fmu->description();
+  if (const ScalarVariable* v = md.find(e.variable)) return {v};
+  std::vector<const ScalarVariable*> members;
+  for (const auto& v : md.variables)
+    if (is_member_of(v.name, e.variable)) members.push_back(&v);
+  if (members.empty())
+    throw ScenarioError(
+        e.mark, field,
+        "component " + describe_component(c) + " has no variable '" + e.variable + "'");
+  return members;
+}
+
+int component_index(const Plan& plan, const Endpoint& e, const std::string& field) {
+  for (size_t i = 0; i < plan.components.size(); ++i)
+    if (plan.components[i].name == e.component) return static_cast<int>(i);
+  throw ScenarioError(e.mark, field, "unknown component '" + e.component + "'");
+}
+
+std::string unit_text(const ScalarVariable& v) {
+  return v.unit.empty() ? std::string("no unit") : "[" + v.unit + "]";
+}
+
+}  // namespace
+
+std::string VariableRef::str(const std::vector<std::string>& names) const {
+  return names[component] + "." + variable->name;
+}
+
+std::vector<std::string> Plan::names() const {
+  std::vector<std::string> n;
+  for (const auto& c : components) n.push_back(c.name);
+  return n;
+}
+
+std::filesystem::path builtin_fmu_dir() {
+  if (const char* env = std::getenv("LIFELINE_FMU_DIR"); env && *env) return env;
+  char buf[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return "fmus";
+  buf[n] = 0;
+  return std::filesystem::path(buf).parent_path().parent_path() / "fmus";
+}
+
+Plan plan_scenario(const Scenario& scenario, const std::filesystem::path& fmu_dir) {
+  Plan plan;
+  const auto names = [&] { return plan.names(); };
+
+  // Components: load each FMU once per component (each instance gets its own copy, so
+  // FMUs that can be instantiated only once per process still work side by side).
+  for (const auto& spec : scenario.components) {
+    ComponentPlan c;
+    c.name = spec.name;
+    c.rate = spec.rate;
+    c.fmu_file = spec.fmu_path.empty() ? fmu_dir / (spec.fmu + ".fmu") : spec.fmu_path;
+    if (!std::filesystem::exists(c.fmu_file))
+      throw ScenarioError(spec.fmu_mark, "components." + spec.name + ".fmu",
+                          spec.fmu_path.empty()
+                              ? "'" + spec.fmu + "' is not a component built by the project (" +
+                                    c.fmu_file.string() + " does not exist; built: run the build)"
+                              : "no such FMU file " + c.fmu_file.string());
+    try {
+      c.fmu = Fmu::load(c.fmu_file);
+    } catch (const ImportError& e) {
+      throw ScenarioError(spec.fmu_mark, "components." + spec.name + ".fmu", e.what());
+    }
+    for (const auto& p : spec.parameters) {
+      const std::string field = "components." + spec.name + ".parameters." + p.name;
+      const ScalarVariable* v = c.fmu->description().find(p.name);
+      if (!v)
+        throw ScenarioError(
+            p.mark, field,
+            "component " + describe_component(c) + " has no variable '" + p.name + "'");
+      if (v->causality != Causality::parameter)
+        throw ScenarioError(
+            p.mark, field,
+            "'" + p.name + "' is " + std::string(to_string(v->causality)) + ", not a parameter");
+      c.parameters.push_back({v, p.text, p.mark});
+    }
+    plan.components.push_back(std::move(c));
+  }
+
+  // Connections, expanded member by member; checked end to end.
+  std::map<std::pair<int, fmi2ValueReference>, const Link*> fed;
+  for (const auto& conn : scenario.connections) {
+    const int a = component_index(plan, conn.from, "connections.from");
+    const int b = component_index(plan, conn.to, "connections.to");
+    auto from = resolve(plan.components[a], conn.from, "connections.from");
+    auto to = resolve(plan.components[b], conn.to, "connections.to");
+    std::vector<std::pair<const ScalarVariable*, const ScalarVariable*>> pairs;
+    if (from.size() == 1 && to.size() == 1) {
+      pairs.emplace_back(from[0], to[0]);
+    } else {
+      // Structured prefixes: pair members by the part after the prefix.
+      for (const ScalarVariable* f : from) {
+        const std::string suffix = f->name.substr(conn.from.variable.size());
+        const ScalarVariable* t =
+            plan.components[b].fmu->description().find(conn.to.variable + suffix);
+        if (!t)
+          throw ScenarioError(conn.to.mark, "connections.to",
+                              conn.from.str() + suffix + " has no counterpart: component " +
+                                  describe_component(plan.components[b]) + " has no variable '" +
+                                  conn.to.variable + suffix + "'");
+        pairs.emplace_back(f, t);
+      }
+    }
+    for (auto [f, t] : pairs) {
+      const std::string ends = plan.components[a].name + "." + f->name + " -> " +
+                               plan.components[b].name + "." + t->name;
+      if (f->causality != Causality::output)
+        throw ScenarioError(conn.from.mark, "connections.from",
+                            ends + ": " + plan.components[a].name + "." + f->name + " is " +
+                                std::string(to_string(f->causality)) +
+                                "; a connection starts at an output");
+      if (t->causality != Causality::input)
+        throw ScenarioError(conn.to.mark, "connections.to",
+                            ends + ": " + plan.components[b].name + "." + t->name + " is " +
+                                std::string(to_string(t->causality)) +
+                                "; a connection ends at an input");
+      if (f->type != t->type)
+        throw ScenarioError(conn.to.mark, "connections.to",
+                            ends + ": type mismatch (" + std::string(to_string(f->type)) + " -> " +
+                                std::string(to_string(t->type)) + ")");
+      if (f->type == VarType::string)
+        throw ScenarioError(conn.to.mark, "connections.to",
+                            ends + ": String connections are not supported");
+      if (!f->unit.empty() && !t->unit.empty() && f->unit != t->unit)
+        throw ScenarioError(
+            conn.to.mark, "connections.to",
+            ends + ": unit mismatch (" + unit_text(*f) + " -> " + unit_text(*t) + ")");
+      plan.links.push_back({{a, f}, {b, t}, conn.to.mark});
+    }
+  }
+  for (const auto& link : plan.links) {
+    auto key = std::make_pair(link.to.component, link.to.variable->vr);
+    if (auto it = fed.find(key); it != fed.end())
+      throw ScenarioError(link.mark, "connections.to",
+                          "input " + link.to.str(names()) + " is fed twice: by " +
+                              it->second->from.str(names()) + " (at " + it->second->mark.str() +
+                              ") and by " + link.from.str(names()));
+    fed[key] = &link;
+  }
+
+  // Recorded columns: every output by default.
+  if (scenario.record.all_outputs) {
+    for (size_t i = 0; i < plan.components.size(); ++i)
+      for (const auto& v : plan.components[i].fmu->description().variables)
+        if (v.causality == Causality::output && v.type != VarType::string)
+          plan.recorded.push_back({static_cast<int>(i), &v});
+  } else {
+    for (const auto& e : scenario.record.variables) {
+      const int c = component_index(plan, e, "record.variables");
+      for (const ScalarVariable* v : resolve(plan.components[c], e, "record.variables")) {
+        if (v->type == VarType::string)
+          throw ScenarioError(e.mark, "record.variables",
+                              "'" + v->name + "' is a String; results.csv holds numbers");
+        plan.recorded.push_back({c, v});
+      }
+    }
+  }
+
+  for (const auto& m : scenario.metrics) {
+    MetricPlan mp{&m, {}};
+    for (const auto& e : m.of) {
+      const int c = component_index(plan, e, "metrics." + m.name + ".of");
+      for (const ScalarVariable* v : resolve(plan.components[c], e, "metrics." + m.name + ".of")) {
+        if (v->type == VarType::string)
+          throw ScenarioError(e.mark, "metrics." + m.name + ".of",
+                              "'" + v->name + "' is a String, not a number");
+        mp.of.push_back({c, v});
+      }
+    }
+    if (!m.center.empty() && m.center.size() != mp.of.size())
+      throw ScenarioError(m.mark, "metrics." + m.name + ".center",
+                          "has " + std::to_string(m.center.size()) + " values for " +
+                              std::to_string(mp.of.size()) + " variables");
+    plan.metrics.push_back(std::move(mp));
+  }
+
+  if (scenario.drill) {
+    const Drill& d = *scenario.drill;
+    const ComponentSpec* op = scenario.find_component(d.operator_component);
+    if (!op) throw ScenarioError(d.mark, "drill.operator", "unknown component");
+    int oi = 0;
+    while (plan.components[oi].name != op->name) ++oi;
+    const ModelDescription& md = plan.components[oi].fmu->description();
+    const ScalarVariable* source = md.find("source");
+    if (!source || source->type != VarType::string || source->causality != Causality::parameter)
+      throw ScenarioError(d.mark, "drill.operator",
+                          "component " + describe_component(plan.components[oi]) +
+                              " has no String parameter 'source' to play a script");
+    for (const auto& ev : d.script) {
+      const ScalarVariable* v = md.find(ev.reading);
+      if (!v || v->causality != Causality::output || v->type != VarType::real)
+        throw ScenarioError(ev.mark, "drill.script",
+                            "'" + ev.reading + "' is not a Real output of component " +
+                                describe_component(plan.components[oi]));
+    }
+  }
+
+  plan.order = gauss_seidel_order(plan, scenario);
+  return plan;
+}
+
+std::vector<int> gauss_seidel_order(const Plan& plan, const Scenario& scenario) {
+  const int n = static_cast<int>(plan.components.size());
+  // Edges between components; an edge is "direct" if its output has feedthrough.
+  std::vector<std::vector<int>> all(n), direct(n);
+  for (const auto& l : plan.links) {
+    if (l.from.component == l.to.component) continue;
+    all[l.from.component].push_back(l.to.component);
+    if (plan.components[l.from.component].fmu->description().has_feedthrough(*l.from.variable))
+      direct[l.from.component].push_back(l.to.component);
+  }
+
+  // Strongly connected components (Tarjan), emitted in reverse topological order.
+  std::vector<int> index(n, -1), low(n, 0), scc_of(n, -1);
+  std::vector<bool> on_stack(n, false);
+  std::vector<int> stack;
+  std::vector<std::vector<int>> sccs;
+  int counter = 0;
+  std::function<void(int)> connect = [&](int v) {
+    index[v] = low[v] = counter++;
+    stack.push_back(v);
+    on_stack[v] = true;
+    for (int w : all[v]) {
+      if (index[w] < 0) {
+        connect(w);
+        low[v] = std::min(low[v], low[w]);
+      } else if (on_stack[w]) {
+        low[v] = std::min(low[v], index[w]);
+      }
+    }
+    if (low[v] == index[v]) {
+      std::vector<int> scc;
+      int w;
+      do {
+        w = stack.back();
+        stack.pop_back();
+        on_stack[w] = false;
+        scc_of[w] = static_cast<int>(sccs.size());
+        scc.push_back(w);
+      } while (w != v);
+      std::sort(scc.begin(), scc.end());  // scenario order breaks ties
+      sccs.push_back(std::move(scc));
+    }
+  };
+  for (int v = 0; v < n; ++v)
+    if (index[v] < 0) connect(v);
+
+  std::vector<int> order;
+  const auto names = plan.names();
+  for (auto it = sccs.rbegin(); it != sccs.rend(); ++it) {
+    // Inside a cycle, order by the direct-feedthrough edges alone (Kahn, scenario order
+    // for ties); what remains unordered is an algebraic loop.
+    const auto& scc = *it;
+    std::map<int, int> indegree;
+    for (int v : scc) indegree[v] = 0;
+    for (int v : scc)
+      for (int w : direct[v])
+        if (scc_of[w] == scc_of[v]) ++indegree[w];
+    std::vector<int> done;
+    while (done.size() < scc.size()) {
+      int pick = -1;
+      for (int v : scc)
+        if (indegree[v] == 0 && std::find(done.begin(), done.end(), v) == done.end()) {
+          pick = v;
+          break;
+        }
+      if (pick < 0) {
+        std::string loop;
+        for (int v : scc)
+          if (std::find(done.begin(), done.end(), v) == done.end())
+            loop += (loop.empty() ? "" : ", ") + names[v];
+        throw ScenarioError(Mark{scenario.file.string(), 0, 0}, "connections",
+                            "algebraic loop: components " + loop +
+                                " feed each other through direct feedthrough only");
+      }
+      done.push_back(pick);
+      for (int w : direct[pick])
+        if (scc_of[w] == scc_of[pick]) --indegree[w];
+    }
+    order.insert(order.end(), done.begin(), done.end());
+  }
+  return order;
+}
+
+}  // namespace lifeline::master
+
+namespace lifeline::master {
+
+std::string drill_script_text(const Drill& drill) {
+  // Shortest round-trip decimals, so the file says 0.3 where the scenario does.
+  auto number = [](double v) {
+    char buf[32];
+    return std::string(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
+  };
+  std::string text = "# time [s]  reading  value  [for duration [s]]  (from the scenario)\n";
+  for (const auto& e : drill.script) {
+    text += number(e.at) + " " + e.reading + " " + number(e.value);
+    if (e.duration > 0) text += " for " + number(e.duration);
+    text += "\n";
+  }
+  return text;
+}
+
+void attach_drill(Plan& plan, const Scenario& scenario, const std::filesystem::path& script_file) {
+  if (!scenario.drill) return;
+  const Drill& d = *scenario.drill;
+  {
+    std::FILE* f = std::fopen(script_file.c_str(), "w");
+    if (!f) throw std::runtime_error("cannot write " + script_file.string());
+    const std::string text = drill_script_text(d);
+    std::fwrite(text.data(), 1, text.size(), f);
+    std::fclose(f);
+  }
+  for (auto& c : plan.components) {
+    if (c.name != d.operator_component) continue;
+    std::erase_if(c.parameters,
+                  [](const ParameterSetting& p) { return p.variable->name == "source"; });
+    c.parameters.push_back({c.fmu->description().find("source"),
+                            "script:" + std::filesystem::absolute(script_file).string(), d.mark});
+  }
+}
+
+}  // namespace lifeline::master

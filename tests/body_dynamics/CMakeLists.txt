@@ -1,0 +1,1 @@
+lifeline_add_test(body_dynamics_test SOURCES body_dynamics_test.cpp LIBRARIES body_dynamics_model)

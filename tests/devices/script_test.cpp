@@ -1,0 +1,326 @@
+// devices: the plain-text drill script, its error messages and its evaluation in time.
+#include "script.h"
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <string>
+
+namespace dv = lifeline::devices;
+
+namespace {
+
+using dv::Reading;
+
+double at(const dv::PanelReadings& r, Reading which) {
+  return r[static_cast<std::size_t>(which)];
+}
+
+// The message of the ScriptError that parsing text throws, or "parsed".
+std::string error_of(const std::string& text, const std::string& source = "drill.txt") {
+  try {
+    dv::parse_script(text, source);
+  } catch (const dv::ScriptError& e) {
+    return e.what();
+  }
+  return "parsed";
+}
+
+constexpr const char* kValidNames =
+    "(valid: pwr_switch, mode_switch, joy.x, joy.y, joy.z, joy.rot, aah_button, rtrn_button)";
+
+// ---- Names ------------------------------------------------------------------------------------
+
+TEST(ReadingNames, RoundTripIcdNames) {
+  const char* names[] = {"pwr_switch", "mode_switch", "joy.x",      "joy.y",
+                         "joy.z",      "joy.rot",     "aah_button", "rtrn_button"};
+  for (int i = 0; i < dv::reading_count; ++i) {
+    const auto r = static_cast<Reading>(i);
+    EXPECT_EQ(dv::reading_name(r), names[i]);
+    Reading back{};
+    ASSERT_TRUE(dv::parse_reading(names[i], back));
+    EXPECT_EQ(back, r);
+  }
+  Reading out = Reading::rtrn_button;
+  EXPECT_FALSE(dv::parse_reading("joy_x", out));
+  EXPECT_FALSE(dv::parse_reading("", out));
+  EXPECT_FALSE(dv::parse_reading("PWR_SWITCH", out));
+  EXPECT_EQ(out, Reading::rtrn_button);  // untouched on failure
+}
+
+// ---- Parsing ----------------------------------------------------------------------------------
+
+TEST(Parse, EventsCommentsBlankLinesAndDurations) {
+  const std::string text =
+      "# a drill\n"
+      "\n"
+      "1.0   pwr_switch  1\n"
+      "   \t  \n"
+      "2     aah_button  1   for 0.3   # press and release\n"
+      "2.5\tjoy.x\t-0.75\n"
+      "3e0 joy.rot +1 for 2.5e-1\n"
+      "4 mode_switch 0.5#comment right after\n";
+  const dv::Script s = dv::parse_script(text, "drill.txt");
+  ASSERT_EQ(s.events.size(), 5u);
+  EXPECT_EQ(s.events[0].time, 1.0);
+  EXPECT_EQ(s.events[0].reading, Reading::pwr_switch);
+  EXPECT_EQ(s.events[0].value, 1.0);
+  EXPECT_EQ(s.events[0].duration, 0.0);
+  EXPECT_EQ(s.events[0].line, 3);
+  EXPECT_EQ(s.events[1].reading, Reading::aah_button);
+  EXPECT_EQ(s.events[1].duration, 0.3);
+  EXPECT_EQ(s.events[1].line, 5);
+  EXPECT_EQ(s.events[2].reading, Reading::joy_x);
+  EXPECT_EQ(s.events[2].value, -0.75);
+  EXPECT_EQ(s.events[2].line, 6);
+  EXPECT_EQ(s.events[3].time, 3.0);
+  EXPECT_EQ(s.events[3].value, 1.0);
+  EXPECT_EQ(s.events[3].duration, 0.25);
+  EXPECT_EQ(s.events[4].reading, Reading::mode_switch);
+  EXPECT_EQ(s.events[4].value, 0.5);
+  EXPECT_EQ(s.events[4].line, 8);
+}
+
+TEST(Parse, EmptyAndCommentOnlyScripts) {
+  EXPECT_TRUE(dv::parse_script("", "x").events.empty());
+  EXPECT_TRUE(dv::parse_script("# nothing\n\n   # at all\n", "x").events.empty());
+  EXPECT_EQ(dv::evaluate(dv::parse_script("", "x"), 10.0), dv::PanelReadings{});
+}
+
+TEST(Parse, CrLfAndNoFinalNewline) {
+  const dv::Script s = dv::parse_script("0 pwr_switch 1\r\n1 joy.y -1 for 2\r\n3 joy.z 1", "x");
+  ASSERT_EQ(s.events.size(), 3u);
+  EXPECT_EQ(s.events[1].duration, 2.0);
+  EXPECT_EQ(s.events[2].line, 3);
+  EXPECT_EQ(s.events[2].value, 1.0);
+}
+
+TEST(Parse, SortsStablyByTime) {
+  const dv::Script s = dv::parse_script(
+      "5 joy.x 1\n"
+      "1 joy.x -1\n"
+      "3 joy.y 1\n"
+      "1 joy.x 0.5\n"
+      "0 pwr_switch 1\n",
+      "x");
+  ASSERT_EQ(s.events.size(), 5u);
+  const int lines[] = {5, 2, 4, 3, 1};  // equal times (line 2, line 4) keep their order
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(s.events[i].line, lines[i]) << i;
+  // The later line wins at equal times.
+  EXPECT_EQ(at(dv::evaluate(s, 1.0), Reading::joy_x), 0.5);
+}
+
+TEST(Parse, RangeLimitsAreInclusive) {
+  EXPECT_EQ(error_of("0 joy.x -1\n0 joy.rot 1\n0 aah_button 0\n0 rtrn_button 1\n0 joy.z -0\n"),
+            "parsed");
+  EXPECT_EQ(error_of("0 pwr_switch 0\n0 mode_switch 1\n0 joy.y 0.999\n"), "parsed");
+}
+
+// ---- Errors: "SOURCE:LINE: message" -----------------------------------------------------------
+
+TEST(Errors, UnknownReadingListsTheValidNames) {
+  EXPECT_EQ(error_of("# header\n1 xyz 1\n"),
+            std::string("drill.txt:2: unknown reading 'xyz' ") + kValidNames);
+  EXPECT_EQ(error_of("1 joy_x 1\n", "drills/a.txt"),
+            std::string("drills/a.txt:1: unknown reading 'joy_x' ") + kValidNames);
+}
+
+TEST(Errors, BadNumbers) {
+  EXPECT_EQ(error_of("abc pwr_switch 1\n"), "drill.txt:1: bad number 'abc' for time");
+  EXPECT_EQ(error_of("0 pwr_switch 1\n1.0s pwr_switch 1\n"),
+            "drill.txt:2: bad number '1.0s' for time");
+  EXPECT_EQ(error_of("inf pwr_switch 1\n"), "drill.txt:1: bad number 'inf' for time");
+  EXPECT_EQ(error_of("nan pwr_switch 1\n"), "drill.txt:1: bad number 'nan' for time");
+  EXPECT_EQ(error_of("1e999 pwr_switch 1\n"), "drill.txt:1: bad number '1e999' for time");
+  EXPECT_EQ(error_of("0x10 pwr_switch 1\n"), "drill.txt:1: bad number '0x10' for time");
+  EXPECT_EQ(error_of("++1 pwr_switch 1\n"), "drill.txt:1: bad number '++1' for time");
+  EXPECT_EQ(error_of("+-1 pwr_switch 1\n"), "drill.txt:1: bad number '+-1' for time");
+  EXPECT_EQ(error_of("1 joy.x on\n"), "drill.txt:1: bad number 'on' for value of joy.x");
+  EXPECT_EQ(error_of("1 joy.x 1 for soon\n"), "drill.txt:1: bad number 'soon' for duration");
+  EXPECT_EQ(error_of("1 joy.x 1 for nan\n"), "drill.txt:1: bad number 'nan' for duration");
+}
+
+TEST(Errors, NegativeTime) {
+  EXPECT_EQ(error_of("-1 pwr_switch 1\n"), "drill.txt:1: time must be non-negative, got -1");
+  EXPECT_EQ(error_of("-0 pwr_switch 1\n"), "parsed");  // -0 is not negative
+}
+
+TEST(Errors, ValueOutOfRange) {
+  EXPECT_EQ(error_of("1 aah_button 1.5\n"),
+            "drill.txt:1: value 1.5 for aah_button out of range [0, 1]");
+  EXPECT_EQ(error_of("1 pwr_switch -1\n"),
+            "drill.txt:1: value -1 for pwr_switch out of range [0, 1]");
+  EXPECT_EQ(error_of("1 mode_switch 2\n"),
+            "drill.txt:1: value 2 for mode_switch out of range [0, 1]");
+  EXPECT_EQ(error_of("1 rtrn_button -0.1\n"),
+            "drill.txt:1: value -0.1 for rtrn_button out of range [0, 1]");
+  EXPECT_EQ(error_of("1 joy.x -1.25\n"), "drill.txt:1: value -1.25 for joy.x out of range [-1, 1]");
+  EXPECT_EQ(error_of("1 joy.rot 1.01\n"),
+            "drill.txt:1: value 1.01 for joy.rot out of range [-1, 1]");
+}
+
+TEST(Errors, Durations) {
+  EXPECT_EQ(error_of("1 aah_button 1 for 0\n"), "drill.txt:1: duration must be positive, got 0");
+  EXPECT_EQ(error_of("1 aah_button 1 for -0.5\n"),
+            "drill.txt:1: duration must be positive, got -0.5");
+  EXPECT_EQ(error_of("1 aah_button 1 for\n"), "drill.txt:1: missing duration after 'for'");
+}
+
+TEST(Errors, TrailingGarbage) {
+  EXPECT_EQ(error_of("1 aah_button 1 now\n"), "drill.txt:1: trailing garbage 'now'");
+  EXPECT_EQ(error_of("1 aah_button 1 for 0.3 please\n"), "drill.txt:1: trailing garbage 'please'");
+  EXPECT_EQ(error_of("1 aah_button 1 for 0.3 for 2\n"), "drill.txt:1: trailing garbage 'for'");
+  EXPECT_EQ(error_of("1 aah_button 1 For 0.3\n"), "drill.txt:1: trailing garbage 'For'");
+}
+
+TEST(Errors, MissingFields) {
+  EXPECT_EQ(error_of("0 pwr_switch 1\n\n7\n"),
+            "drill.txt:3: missing reading and value (expected TIME READING VALUE [for DURATION])");
+  EXPECT_EQ(error_of("7 joy.z   # value forgotten\n"),
+            "drill.txt:1: missing value for joy.z (expected TIME READING VALUE [for DURATION])");
+}
+
+TEST(Errors, FirstErrorWinsAndLineNumbersCountCommentsAndBlanks) {
+  EXPECT_EQ(error_of("# 1\n\n# 3\n4 pwr_switch 1\n5 pwr_switch 9\n6 bogus 1\n"),
+            "drill.txt:5: value 9 for pwr_switch out of range [0, 1]");
+  // A '#' inside what would be a field ends the line there.
+  EXPECT_EQ(error_of("1 joy.x#1\n"),
+            "drill.txt:1: missing value for joy.x (expected TIME READING VALUE [for DURATION])");
+}
+
+// ---- load_script ----------------------------------------------------------------------------
+
+TEST(Load, ReadsAFileAndNamesItInErrors) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() /
+      ("lifeline_script_test_" + std::to_string(static_cast<long>(::getpid())));
+  std::filesystem::create_directories(dir);
+  const std::string good = (dir / "good.txt").string();
+  const std::string bad = (dir / "bad.txt").string();
+  {
+    std::ofstream(good) << "0 pwr_switch 1\n2 aah_button 1 for 0.3\n";
+    std::ofstream(bad) << "0 pwr_switch 1\n\n3 jetpack 1\n";
+  }
+  const dv::Script s = dv::load_script(good);
+  ASSERT_EQ(s.events.size(), 2u);
+  EXPECT_EQ(at(dv::evaluate(s, 2.1), Reading::aah_button), 1.0);
+  try {
+    dv::load_script(bad);
+    ADD_FAILURE() << "no error";
+  } catch (const dv::ScriptError& e) {
+    EXPECT_EQ(std::string(e.what()), bad + ":3: unknown reading 'jetpack' " + kValidNames);
+  }
+  const std::string missing = (dir / "missing.txt").string();
+  try {
+    dv::load_script(missing);
+    ADD_FAILURE() << "no error";
+  } catch (const dv::ScriptError& e) {
+    EXPECT_EQ(std::string(e.what()), missing + ": cannot read: " + std::strerror(ENOENT));
+  }
+  try {
+    dv::load_script(dir.string());  // a directory opens but does not read
+    ADD_FAILURE() << "no error";
+  } catch (const dv::ScriptError& e) {
+    EXPECT_EQ(std::string(e.what()), dir.string() + ": cannot read: " + std::strerror(EISDIR));
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// ---- evaluate ---------------------------------------------------------------------------------
+
+TEST(Evaluate, EverythingStartsAtZero) {
+  const dv::Script s = dv::parse_script("5 pwr_switch 1\n", "x");
+  EXPECT_EQ(dv::evaluate(s, 0.0), dv::PanelReadings{});
+  EXPECT_EQ(dv::evaluate(s, -1.0), dv::PanelReadings{});
+}
+
+TEST(Evaluate, HoldBoundaries) {
+  const dv::Script s = dv::parse_script("2 joy.y -0.5\n", "x");
+  EXPECT_EQ(at(dv::evaluate(s, std::nextafter(2.0, 0.0)), Reading::joy_y), 0.0);  // just before
+  EXPECT_EQ(at(dv::evaluate(s, 2.0), Reading::joy_y), -0.5);  // exactly at the event time
+  EXPECT_EQ(at(dv::evaluate(s, 1e9), Reading::joy_y), -0.5);  // held
+  for (int i = 0; i < dv::reading_count; ++i) {
+    if (i != static_cast<int>(Reading::joy_y)) {
+      EXPECT_EQ(dv::evaluate(s, 3.0)[static_cast<std::size_t>(i)], 0.0);
+    }
+  }
+}
+
+TEST(Evaluate, PressBoundaries) {
+  const dv::Script s = dv::parse_script("2 aah_button 1 for 0.5\n", "x");
+  const double end = 2.0 + 0.5;
+  EXPECT_EQ(at(dv::evaluate(s, std::nextafter(2.0, 0.0)), Reading::aah_button), 0.0);
+  EXPECT_EQ(at(dv::evaluate(s, 2.0), Reading::aah_button), 1.0);
+  EXPECT_EQ(at(dv::evaluate(s, 2.25), Reading::aah_button), 1.0);
+  EXPECT_EQ(at(dv::evaluate(s, std::nextafter(end, 0.0)), Reading::aah_button), 1.0);
+  EXPECT_EQ(at(dv::evaluate(s, end), Reading::aah_button), 0.0);  // released at time + duration
+  EXPECT_EQ(at(dv::evaluate(s, 100.0), Reading::aah_button), 0.0);
+}
+
+TEST(Evaluate, LaterEventsOverride) {
+  const dv::Script s = dv::parse_script(
+      "0   pwr_switch 1\n"
+      "1   joy.x 1 for 5\n"   // pushed from 1 to 6 ...
+      "2   joy.x -1 for 1\n"  // ... overridden from 2 to 3, then released to 0
+      "4   joy.z 0.8\n"       // held ...
+      "4.5 joy.z 1 for 1\n"   // ... a press on top, released to 0 at 5.5
+      "5   joy.z -0.6\n"      // a later hold overrides the press and its release
+      "7   pwr_switch 0\n",
+      "x");
+  const auto x = [&](double t) { return at(dv::evaluate(s, t), Reading::joy_x); };
+  const auto z = [&](double t) { return at(dv::evaluate(s, t), Reading::joy_z); };
+  EXPECT_EQ(x(0.5), 0.0);
+  EXPECT_EQ(x(1.0), 1.0);
+  EXPECT_EQ(x(1.999), 1.0);
+  EXPECT_EQ(x(2.0), -1.0);
+  EXPECT_EQ(x(2.999), -1.0);
+  // The last event to touch joy.x was released at 3: 0, not the earlier push's value.
+  EXPECT_EQ(x(3.0), 0.0);
+  EXPECT_EQ(x(5.0), 0.0);
+  EXPECT_EQ(x(6.0), 0.0);
+  EXPECT_EQ(z(4.0), 0.8);
+  EXPECT_EQ(z(4.5), 1.0);
+  EXPECT_EQ(z(4.999), 1.0);
+  EXPECT_EQ(z(5.0), -0.6);
+  EXPECT_EQ(z(5.5), -0.6);
+  EXPECT_EQ(z(100), -0.6);
+  EXPECT_EQ(at(dv::evaluate(s, 6.9), Reading::pwr_switch), 1.0);
+  EXPECT_EQ(at(dv::evaluate(s, 7.0), Reading::pwr_switch), 0.0);
+}
+
+TEST(Evaluate, PureFunctionOfTime) {
+  const dv::Script s = dv::parse_script(
+      "0 pwr_switch 1\n1 mode_switch 1\n2 rtrn_button 1 for 0.25\n3 joy.rot -1 for 1\n", "x");
+  // Any order of queries, repeated or backwards, gives the same readings.
+  const double times[] = {3.5, 0.0, 2.1, 10.0, 2.1, 1.0, 3.5, 2.25, 0.5};
+  for (const double t : times) {
+    const dv::PanelReadings a = dv::evaluate(s, t);
+    const dv::PanelReadings b = dv::evaluate(s, t);
+    EXPECT_EQ(a, b) << t;
+  }
+  const dv::PanelReadings r = dv::evaluate(s, 2.1);
+  EXPECT_EQ(at(r, Reading::pwr_switch), 1.0);
+  EXPECT_EQ(at(r, Reading::mode_switch), 1.0);
+  EXPECT_EQ(at(r, Reading::rtrn_button), 1.0);
+  EXPECT_EQ(at(r, Reading::joy_rot), 0.0);
+  EXPECT_EQ(at(dv::evaluate(s, 2.25), Reading::rtrn_button), 0.0);
+  EXPECT_EQ(at(dv::evaluate(s, 3.5), Reading::joy_rot), -1.0);
+  EXPECT_EQ(at(dv::evaluate(s, 4.0), Reading::joy_rot), 0.0);
+}
+
+TEST(Evaluate, UnsortedHandBuiltScriptStillUsesTime) {
+  dv::Script s;
+  s.events.push_back({5.0, Reading::joy_x, 1.0, 0.0, 1});
+  s.events.push_back({1.0, Reading::joy_y, -1.0, 0.0, 2});
+  EXPECT_EQ(at(dv::evaluate(s, 2.0), Reading::joy_y), -1.0);
+  EXPECT_EQ(at(dv::evaluate(s, 2.0), Reading::joy_x), 0.0);
+  EXPECT_EQ(at(dv::evaluate(s, 5.0), Reading::joy_x), 1.0);
+}
+
+}  // namespace

@@ -1,0 +1,25 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="discard_at"
+                     guid="{6f0ac2d4-51b4-4c8e-9a57-0d1c2e3f4a03}"
+                     description="x = time; discards the step that starts at t &gt;= t_discard"
+                     generationTool="hand-written (Lifeline test FMU)">
+  <CoSimulation modelIdentifier="discard_at"/>
+  <DefaultExperiment startTime="0" stopTime="1" stepSize="0.1"/>
+  <ModelVariables>
+    <ScalarVariable name="x" valueReference="0" causality="output" variability="continuous">
+      <Real unit="s"/>
+    </ScalarVariable>
+    <ScalarVariable name="t_discard" valueReference="1" causality="parameter" variability="fixed">
+      <Real unit="s" start="0.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="terminate" valueReference="2" causality="parameter" variability="fixed"
+                    description="report fmi2Terminated after the discard">
+      <Boolean start="true"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="1" dependencies=""/>
+    </Outputs>
+  </ModelStructure>
+</fmiModelDescription>

@@ -1,0 +1,19 @@
+# Importing FMUs, writing results, and `lifeline simulate` / `describe` on the test FMUs of
+# tests/fmus (which stand in for third-party ones).
+set(LIFELINE_TEST_FMUS exp_decay_fmu feedthrough_fmu discard_at_fmu error_at_fmu
+                       missing_functions_fmu)
+lifeline_add_test(fmu_import_test SOURCES fmu_import_test.cpp
+                  LIBRARIES lifeline_fmu_import PkgConfig::LIBZIP
+                  DEPENDS ${LIFELINE_TEST_FMUS})
+lifeline_add_test(simulate_test SOURCES simulate_test.cpp
+                  LIBRARIES lifeline_fmu_import
+                  DEPENDS lifeline ${LIFELINE_TEST_FMUS})
+lifeline_add_test(result_writer_test SOURCES result_writer_test.cpp
+                  LIBRARIES lifeline_fmu_import)
+
+# The master algorithm and the `run` / `check` commands, on the project's FMUs and the test FMUs.
+lifeline_add_test(co_simulation_test SOURCES co_simulation_test.cpp
+                  LIBRARIES lifeline_master
+                  DEPENDS body_dynamics_fmu panel_logic_fmu devices_fmu ${LIFELINE_TEST_FMUS})
+lifeline_add_test(run_command_test SOURCES run_command_test.cpp
+                  DEPENDS lifeline ${LIFELINE_TEST_FMUS})

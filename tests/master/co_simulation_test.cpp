@@ -1,0 +1,397 @@
+// The master against independent answers: closed-form exponential decay through Jacobi and
+// Gauss-Seidel (whose one-step delay is a property of the algorithm, not of a bug), rate
+// dividers, the ordering derived from the graph, every kind of wiring error with its
+// message, and a component failure that keeps the results recorded before it.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "co_simulation.h"
+#include "drill_report.h"
+#include "scenario.h"
+#include "wiring.h"
+
+namespace fs = std::filesystem;
+using namespace lifeline::master;
+
+namespace {
+
+class Master : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("lifeline-master-" + std::to_string(::getpid()) + "-" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  fs::path write(const std::string& name, const std::string& text) {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << text;
+    return p;
+  }
+  Plan plan(const fs::path& file, Scenario& s) {
+    s = load_scenario(file);
+    return plan_scenario(s, LIFELINE_FMU_DIR);
+  }
+  // The message of the ScenarioError that planning (and initialising) the file throws.
+  std::string error_of(const std::string& text) {
+    const fs::path file = write("s.yaml", text);
+    try {
+      Scenario s;
+      Plan p = plan(file, s);
+      CoSimulation sim(s, p, [](const FmuLogMessage&) {});
+      sim.initialize();
+    } catch (const ScenarioError& e) {
+      return e.what();
+    }
+    return "no error";
+  }
+  std::vector<std::vector<double>> read_csv(const fs::path& file,
+                                            std::vector<std::string>* header) {
+    std::ifstream in(file);
+    std::string line;
+    std::getline(in, line);
+    if (header) {
+      std::stringstream ss(line);
+      std::string cell;
+      while (std::getline(ss, cell, ',')) header->push_back(cell);
+    }
+    std::vector<std::vector<double>> rows;
+    while (std::getline(in, line)) {
+      std::vector<double> row;
+      std::stringstream ss(line);
+      std::string cell;
+      while (std::getline(ss, cell, ',')) row.push_back(std::stod(cell));
+      rows.push_back(row);
+    }
+    return rows;
+  }
+  // Runs a scenario in-process to its end and returns the CSV rows.
+  std::vector<std::vector<double>> run(const std::string& text, RunSummary* out = nullptr) {
+    Scenario s;
+    Plan p = plan(write("s.yaml", text), s);
+    CoSimulation sim(s, p, [](const FmuLogMessage&) {});
+    sim.initialize();
+    RunSummary summary;
+    {
+      ResultWriter results(dir_ / "results.csv", sim.column_names());
+      summary = sim.run(results, {}, {});
+    }
+    if (out) *out = summary;
+    return read_csv(dir_ / "results.csv", nullptr);
+  }
+  fs::path dir_;
+};
+
+const char* kChain = R"(scenario: chain
+time: {stop: 1, step: 0.1}
+algorithm: ALGO
+components:
+  decay: {fmu: exp_decay, parameters: {k: 2.0, x0: 3.0}}
+  copy: {fmu: feedthrough}
+connections:
+  - {from: decay.x, to: copy.u_real}
+record: {variables: [decay.x, copy.y_real]}
+)";
+
+std::string with(std::string text, const std::string& key, const std::string& value) {
+  text.replace(text.find(key), key.size(), value);
+  return text;
+}
+
+TEST_F(Master, GaussSeidelFeedsTheFreshOutputDownstream) {
+  // decay steps first (it feeds copy), so copy sees x(t_{n+1}) within the same macro-step.
+  const auto rows = run(with(kChain, "ALGO", "gauss_seidel"));
+  ASSERT_EQ(rows.size(), 11u);
+  for (const auto& r : rows) {
+    EXPECT_NEAR(r[1], 3.0 * std::exp(-2.0 * r[0]), 1e-12) << "t = " << r[0];
+    EXPECT_EQ(r[2], r[1]) << "t = " << r[0];
+  }
+}
+
+TEST_F(Master, JacobiDelaysEveryConnectionByOneMacroStep) {
+  // Everyone steps on the outputs of the last communication point (REFERENCE 1.4).
+  const auto rows = run(with(kChain, "ALGO", "jacobi"));
+  ASSERT_EQ(rows.size(), 11u);
+  for (size_t n = 1; n < rows.size(); ++n) {
+    EXPECT_NEAR(rows[n][1], 3.0 * std::exp(-2.0 * rows[n][0]), 1e-12);
+    EXPECT_EQ(rows[n][2], rows[n - 1][1]) << "t = " << rows[n][0];
+  }
+}
+
+TEST_F(Master, TimeIsExactIntegerNanoseconds) {
+  // 0.1 s steps accumulated in floating point would drift; counted in ns they do not.
+  const auto rows = run(with(kChain, "ALGO", "jacobi"));
+  std::ifstream in(dir_ / "results.csv");
+  std::string line, times;
+  std::getline(in, line);
+  while (std::getline(in, line)) times += line.substr(0, line.find(',')) + " ";
+  EXPECT_EQ(times, "0 0.1 0.2 0.3 0.4 0.5 0.6 0.7 0.8 0.9 1 ");
+}
+
+TEST_F(Master, RateDividerStepsEveryKthMacroStepWithKTimesTheStep) {
+  const std::string text = R"(scenario: divided
+time: {stop: 1.2, step: 0.1}
+components:
+  slow: {fmu: exp_decay, rate: 4, parameters: {k: 1.0, x0: 1.0}}
+  fast: {fmu: exp_decay, parameters: {k: 1.0, x0: 1.0}}
+record: {variables: [slow.x, fast.x]}
+)";
+  RunSummary summary;
+  const auto rows = run(text, &summary);
+  ASSERT_EQ(rows.size(), 13u);
+  for (size_t n = 0; n < rows.size(); ++n) {
+    // slow stepped at n = 0, 4, 8 over 0.4 s, so after macro-step n it stands at
+    // t = 0.4 * ceil(n / 4).
+    const double t_slow = 0.4 * std::ceil(static_cast<double>(n) / 4.0);
+    EXPECT_NEAR(rows[n][1], std::exp(-t_slow), 1e-12) << n;
+    EXPECT_NEAR(rows[n][2], std::exp(-rows[n][0]), 1e-12) << n;
+  }
+  EXPECT_EQ(summary.components[0].steps, 3);
+  EXPECT_EQ(summary.components[1].steps, 12);
+}
+
+TEST_F(Master, GaussSeidelOrderFollowsTheGraphNotTheFile) {
+  Scenario s;
+  Plan p = plan(LIFELINE_SOURCE_DIR "/scenarios/tumble_arrest.yaml", s);
+  // Reverse the file order: the derived order must not change.
+  std::vector<std::string> order;
+  for (int c : p.order) order.push_back(p.components[c].name);
+  EXPECT_EQ(order, (std::vector<std::string>{"operator", "panel", "body"}));
+
+  const std::string reversed = R"(scenario: reversed
+time: {stop: 1, step: 0.01}
+components:
+  body: {fmu: body_dynamics}
+  panel: {fmu: panel_logic}
+  operator: {fmu: devices}
+connections:
+  - {from: body, to: panel, variables: [r, v, q, omega]}
+  - {from: panel.force, to: body.force}
+  - {from: operator, to: panel, variables: [pwr_switch, aah_button]}
+)";
+  p = plan(write("r.yaml", reversed), s);
+  order.clear();
+  for (int c : p.order) order.push_back(p.components[c].name);
+  // body's outputs depend on its state only, so the panel <-> body cycle is cut there.
+  EXPECT_EQ(order, (std::vector<std::string>{"operator", "panel", "body"}));
+}
+
+TEST_F(Master, AlgebraicLoopIsAnErrorNamingTheComponents) {
+  const auto msg = error_of(R"(scenario: loop
+time: {stop: 1, step: 0.1}
+components:
+  a: {fmu: feedthrough}
+  b: {fmu: feedthrough}
+connections:
+  - {from: a.y_real, to: b.u_real}
+  - {from: b.y_real, to: a.u_real}
+)");
+  EXPECT_NE(msg.find("algebraic loop: components a, b"), std::string::npos) << msg;
+}
+
+TEST_F(Master, OneOutputMayFeedManyInputs) {
+  const auto rows = run(R"(scenario: fanout
+time: {stop: 0.5, step: 0.1}
+components:
+  decay: {fmu: exp_decay, parameters: {k: 1.0, x0: 2.0}}
+  c1: {fmu: feedthrough}
+  c2: {fmu: feedthrough}
+connections:
+  - {from: decay.x, to: c1.u_real}
+  - {from: decay.x, to: c2.u_real}
+record: {variables: [decay.x, c1.y_real, c2.y_real]}
+)");
+  for (const auto& r : rows) {
+    EXPECT_EQ(r[2], r[1]);
+    EXPECT_EQ(r[3], r[1]);
+  }
+}
+
+const char* kWiring = R"(scenario: wiring
+time: {stop: 1, step: 0.01}
+components:
+  panel: {fmu: panel_logic}
+  body: {fmu: body_dynamics}
+connections:
+  - CONNECTION
+)";
+
+TEST_F(Master, UnknownVariableNamesComponentAndVariable) {
+  const auto msg = error_of(with(kWiring, "CONNECTION", "{from: panel.forse, to: body.force}"));
+  EXPECT_NE(msg.find("s.yaml:7:12: connections.from:"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("component 'panel' (panel_logic) has no variable 'forse'"), std::string::npos)
+      << msg;
+}
+
+TEST_F(Master, TypeMismatchNamesBothEnds) {
+  const auto msg = error_of(with(kWiring, "CONNECTION", "{from: panel.mode, to: body.force.x}"));
+  EXPECT_NE(msg.find("panel.mode -> body.force.x: type mismatch (Integer -> Real)"),
+            std::string::npos)
+      << msg;
+}
+
+TEST_F(Master, UnitMismatchNamesBothEnds) {
+  const auto msg =
+      error_of(with(kWiring, "CONNECTION", "{from: panel.force.x, to: body.torque.x}"));
+  EXPECT_NE(msg.find("panel.force.x -> body.torque.x: unit mismatch ([N] -> [N.m])"),
+            std::string::npos)
+      << msg;
+}
+
+TEST_F(Master, OutputToOutputAndInputToInputAreErrors) {
+  auto msg = error_of(with(kWiring, "CONNECTION", "{from: panel.force.x, to: body.r.x}"));
+  EXPECT_NE(msg.find("body.r.x is output; a connection ends at an input"), std::string::npos)
+      << msg;
+  msg = error_of(with(kWiring, "CONNECTION", "{from: panel.r.x, to: body.force.x}"));
+  EXPECT_NE(msg.find("panel.r.x is input; a connection starts at an output"), std::string::npos)
+      << msg;
+}
+
+TEST_F(Master, InputFedTwiceNamesBothSources) {
+  // The same name twice is caught in the file already ...
+  auto msg = error_of(with(kWiring, "CONNECTION",
+                           "{from: panel.force.x, to: body.force.x}\n"
+                           "  - {from: panel.force.y, to: body.force.x}"));
+  EXPECT_NE(msg.find("s.yaml:8:31: connections[1].to: input body.force.x is already connected"),
+            std::string::npos)
+      << msg;
+  // ... and one hidden behind a structured prefix when the FMUs are known.
+  msg = error_of(with(kWiring, "CONNECTION",
+                      "{from: panel.force, to: body.force}\n"
+                      "  - {from: panel.force.z, to: body.force.y}"));
+  EXPECT_NE(msg.find("s.yaml:8:"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("input body.force.y is fed twice: by panel.force.y (at "), std::string::npos)
+      << msg;
+  EXPECT_NE(msg.find("and by panel.force.z"), std::string::npos) << msg;
+}
+
+TEST_F(Master, PrefixWithoutCounterpartIsAnError) {
+  const auto msg = error_of(R"(scenario: wiring
+time: {stop: 1, step: 0.01}
+components:
+  panel: {fmu: panel_logic}
+  body: {fmu: body_dynamics}
+connections:
+  - {from: body.q, to: panel.omega}
+)");
+  EXPECT_NE(msg.find("body.q.w has no counterpart: component 'panel' (panel_logic) has no "
+                     "variable 'omega.w'"),
+            std::string::npos)
+      << msg;
+}
+
+TEST_F(Master, ParameterErrorsPointAtTheParameter) {
+  const std::string base = R"(scenario: params
+time: {stop: 1, step: 0.01}
+components:
+  body:
+    fmu: body_dynamics
+    parameters: {PARAM}
+)";
+  auto msg = error_of(with(base, "PARAM", "mas: 270"));
+  EXPECT_NE(msg.find("s.yaml:6:18: components.body.parameters.mas: component 'body' "
+                     "(body_dynamics) has no variable 'mas'"),
+            std::string::npos)
+      << msg;
+  msg = error_of(with(base, "PARAM", "r.x: 1"));
+  EXPECT_NE(msg.find("'r.x' is output, not a parameter"), std::string::npos) << msg;
+  msg = error_of(with(base, "PARAM", "mass: heavy"));
+  EXPECT_NE(msg.find("components.body.parameters.mass"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("heavy"), std::string::npos) << msg;
+}
+
+TEST_F(Master, UnknownBuiltInComponent) {
+  const auto msg = error_of(R"(scenario: x
+time: {stop: 1, step: 0.01}
+components:
+  body: {fmu: body_dynamix}
+)");
+  EXPECT_NE(msg.find("s.yaml:4:15: components.body.fmu: 'body_dynamix' is not a component built "
+                     "by the project"),
+            std::string::npos)
+      << msg;
+}
+
+TEST_F(Master, DrillReadingMustBeAnOutputOfTheOperator) {
+  const auto msg = error_of(R"(scenario: x
+time: {stop: 1, step: 0.01}
+components:
+  operator: {fmu: devices}
+drill:
+  operator: operator
+  script:
+    - {at: 1.0, press: aah_buton, for: 0.3}
+)");
+  EXPECT_NE(msg.find("s.yaml:8:"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("'aah_buton' is not a Real output of component 'operator' (devices)"),
+            std::string::npos)
+      << msg;
+}
+
+TEST_F(Master, ComponentFailureNamesComponentStepAndTimeAndKeepsTheResults) {
+  RunSummary summary;
+  const auto rows = run(R"(scenario: broken
+time: {stop: 2, step: 0.1}
+components:
+  decay: {fmu: exp_decay, parameters: {k: 1.0, x0: 1.0}}
+  broken: {fmu: error_at, parameters: {t_error: 0.5}}
+)",
+                        &summary);
+  EXPECT_TRUE(summary.failed);
+  EXPECT_NE(summary.failure.find("component 'broken' failed at step 5 (t = 0.5 s)"),
+            std::string::npos)
+      << summary.failure;
+  EXPECT_NE(summary.failure.find("the model broke"), std::string::npos) << summary.failure;
+  // Every completed step is in the file: t = 0 ... 0.5.
+  ASSERT_EQ(rows.size(), 6u);
+  EXPECT_NEAR(rows.back()[0], 0.5, 1e-12);
+  EXPECT_NEAR(rows.back()[1], std::exp(-0.5), 1e-12);
+}
+
+TEST_F(Master, DrillScoreMeasuresSettleIntegralFinalAndMax) {
+  // exp decay from 1 with k = 1: |x| <= 0.1 from t = ln 10; the integral is 1 - e^-T;
+  // final e^-T; max 1. Checked against the closed forms at the step resolution.
+  const std::string text = R"(scenario: score
+time: {stop: 4, step: 0.001}
+components:
+  d: {fmu: exp_decay, parameters: {k: 1.0, x0: 1.0}}
+metrics:
+  settle: {kind: settle, of: [d.x], within: 0.1}
+  area: {kind: integral, of: [d.x]}
+  last: {kind: final, of: [d.x]}
+  peak: {kind: max, of: [d.x]}
+pass:
+  - {metric: settle, below: 2.5}
+  - {metric: last, above: 0.5}
+)";
+  Scenario s;
+  Plan p = plan(write("s.yaml", text), s);
+  CoSimulation sim(s, p, [](const FmuLogMessage&) {});
+  sim.initialize();
+  DrillScore score(s, p, sim);
+  ResultWriter results(dir_ / "results.csv", sim.column_names());
+  sim.run(results, {}, [&](std::int64_t t, std::int64_t h) { score.observe(t, h); });
+  const auto m = score.metrics();
+  ASSERT_EQ(m.size(), 4u);
+  EXPECT_NEAR(*m[0].value, std::log(10.0), 1e-3);
+  EXPECT_NEAR(*m[1].value, 1 - std::exp(-4.0), 1e-3);  // right-rectangle rule: O(h)
+  EXPECT_NEAR(*m[2].value, std::exp(-4.0), 1e-12);
+  EXPECT_NEAR(*m[3].value, 1.0, 1e-12);
+  const auto c = score.criteria();
+  EXPECT_TRUE(c[0].passed);
+  EXPECT_FALSE(c[1].passed);
+  EXPECT_FALSE(score.passed());
+}
+
+}  // namespace

@@ -1,0 +1,1 @@
+lifeline_add_test(panel_logic_test SOURCES panel_logic_test.cpp LIBRARIES panel_logic_model body_dynamics_model)

@@ -1,0 +1,1 @@
+lifeline_add_test(scenario_test SOURCES scenario_test.cpp LIBRARIES lifeline_scenario)
