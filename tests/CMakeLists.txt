@@ -15,6 +15,11 @@ function(lifeline_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# Allocation counting for tests of per-step paths (replaces the global operator new).
+add_library(lifeline_test_allocations STATIC common/allocation_counter.cpp)
+target_include_directories(lifeline_test_allocations PUBLIC common)
+target_link_libraries(lifeline_test_allocations PRIVATE lifeline_warnings)
+
 foreach(area sdk body_dynamics panel_logic devices master fmus scenarios)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})

@@ -9,11 +9,11 @@ lifeline_add_test(simulate_test SOURCES simulate_test.cpp
                   LIBRARIES lifeline_fmu_import
                   DEPENDS lifeline ${LIFELINE_TEST_FMUS})
 lifeline_add_test(result_writer_test SOURCES result_writer_test.cpp
-                  LIBRARIES lifeline_fmu_import)
+                  LIBRARIES lifeline_fmu_import lifeline_test_allocations)
 
 # The master algorithm and the `run` / `check` commands, on the project's FMUs and the test FMUs.
 lifeline_add_test(co_simulation_test SOURCES co_simulation_test.cpp
-                  LIBRARIES lifeline_master
+                  LIBRARIES lifeline_master lifeline_test_allocations
                   DEPENDS body_dynamics_fmu panel_logic_fmu devices_fmu ${LIFELINE_TEST_FMUS})
 lifeline_add_test(run_command_test SOURCES run_command_test.cpp
                   DEPENDS lifeline ${LIFELINE_TEST_FMUS})

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "allocation_counter.h"
 #include "co_simulation.h"
 #include "drill_report.h"
 #include "scenario.h"
@@ -21,6 +22,8 @@
 
 namespace fs = std::filesystem;
 using namespace lifeline::master;
+
+using lifeline::testing::allocation_count;
 
 namespace {
 
@@ -357,6 +360,31 @@ components:
   ASSERT_EQ(rows.size(), 6u);
   EXPECT_NEAR(rows.back()[0], 0.5, 1e-12);
   EXPECT_NEAR(rows.back()[1], std::exp(-0.5), 1e-12);
+}
+
+TEST_F(Master, MacroStepsAllocateNothing) {
+  // The whole drill, 10 s and 100 s: the allocations of run() must not grow with the steps.
+  auto allocations_for = [&](const std::string& stop) {
+    std::ifstream in(LIFELINE_SOURCE_DIR "/scenarios/tumble_arrest.yaml");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    std::string text = ss.str();
+    text.replace(text.find("stop: 150"), 9, "stop: " + stop);
+    Scenario s;
+    Plan p = plan(write("a.yaml", text), s);
+    attach_drill(p, s, dir_ / "drill.script");
+    CoSimulation sim(s, p, [](const FmuLogMessage&) {});
+    sim.initialize();
+    DrillScore score(s, p, sim);
+    ResultWriter results(dir_ / "results.csv", sim.column_names());
+    const StepObserver observe = [&](std::int64_t t, std::int64_t h) { score.observe(t, h); };
+    const long before = allocation_count();
+    const RunSummary summary = sim.run(results, {}, observe);
+    EXPECT_FALSE(summary.failed) << summary.failure;
+    return allocation_count() - before;
+  };
+  const long short_run = allocations_for("10"), long_run = allocations_for("100");
+  EXPECT_EQ(long_run, short_run) << "allocations grow with the number of macro-steps";
 }
 
 TEST_F(Master, DrillScoreMeasuresSettleIntegralFinalAndMax) {

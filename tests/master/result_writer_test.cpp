@@ -20,24 +20,10 @@
 #include <string>
 #include <vector>
 
+#include "allocation_counter.h"
 #include "result_writer.h"
 
-// Counting every operator new in this program, to show that write_row allocates nothing.
-namespace {
-std::atomic<long> g_allocations{0};
-}
-// Out of line, so that the compiler does not see malloc and free meet operator new and delete.
-__attribute__((noinline)) void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-__attribute__((noinline)) void operator delete(void* p) noexcept {
-  std::free(p);
-}
-__attribute__((noinline)) void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
+using lifeline::testing::allocation_count;
 
 namespace fs = std::filesystem;
 using lifeline::master::format_time_ns;
@@ -191,9 +177,9 @@ TEST(ResultWriter, WriteRowAllocatesNothing) {
   ResultWriter w(dir.path / "r.csv", std::vector<std::string>(n, "column"));
   std::vector<double> v(n, -2.2250738585072014e-308);  // the longest text a double can have
   w.write_row(std::numeric_limits<std::int64_t>::min(), v.data(), n);  // and the longest time
-  const long before = g_allocations.load();
+  const long before = allocation_count();
   for (int r = 0; r < 1000; ++r) w.write_row(r * 1'000'000, v.data(), n);
-  EXPECT_EQ(g_allocations.load(), before);
+  EXPECT_EQ(allocation_count(), before);
   EXPECT_EQ(w.rows(), 1001u);
 }
 
