@@ -6,3 +6,8 @@ target_link_libraries(macro_step_bench PRIVATE benchmark::benchmark lifeline_mas
 target_compile_definitions(macro_step_bench PRIVATE
   LIFELINE_FMU_DIR="${LIFELINE_FMU_DIR}" LIFELINE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(macro_step_bench body_dynamics_fmu panel_logic_fmu devices_fmu)
+
+# The CVODE reference body against the fast one (cost per simulated second).
+add_executable(body_reference_bench body_reference_bench.cpp)
+target_link_libraries(body_reference_bench PRIVATE benchmark::benchmark body_reference_model
+                      body_dynamics_model panel_logic_model lifeline_warnings)

@@ -9,8 +9,8 @@ add_library(lifeline_scenario STATIC scenario.cpp)
 target_include_directories(lifeline_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lifeline_scenario PRIVATE yaml-cpp lifeline_warnings)
 
-# The master algorithm: wiring, macro-step, drill scoring.
-add_library(lifeline_master STATIC wiring.cpp co_simulation.cpp drill_report.cpp)
+# The master algorithm: wiring, macro-step, drill scoring, verification studies.
+add_library(lifeline_master STATIC wiring.cpp co_simulation.cpp drill_report.cpp comparison.cpp)
 target_include_directories(lifeline_master PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lifeline_master PUBLIC lifeline_fmu_import lifeline_scenario
                       PRIVATE lifeline_warnings)

@@ -85,11 +85,22 @@ std::vector<CriterionResult> DrillScore::criteria() const {
     CriterionResult r{&c, std::nullopt, false};
     for (const auto& v : values)
       if (v.name == c.metric) r.value = v.value;
+    for (const auto& v : measured_)
+      if (v.name == c.metric) r.value = v.value;
     r.passed = r.value.has_value() && (!c.below || *r.value < *c.below) &&
                (!c.above || *r.value > *c.above);
     out.push_back(r);
   }
   return out;
+}
+
+void DrillScore::set_measured(const std::string& name, std::optional<double> value) {
+  for (auto& v : measured_)
+    if (v.name == name) {
+      v.value = value;
+      return;
+    }
+  measured_.push_back(MetricValue{name, "", value});
 }
 
 bool DrillScore::passed() const {

@@ -33,6 +33,9 @@ class DrillScore {
   std::vector<MetricValue> metrics() const;
   std::vector<CriterionResult> criteria() const;
   bool passed() const;  // every criterion holds (true when there are none)
+  // The value of a criterion's metric measured elsewhere: a comparison's "pair.variable"
+  // (master/comparison.h), set once after the run, before criteria() and the report.
+  void set_measured(const std::string& name, std::optional<double> value);
 
  private:
   struct Tracker {
@@ -46,6 +49,7 @@ class DrillScore {
   double measure(const Tracker& t) const;  // the norm or the sum of (of - center)
   bool within(const Tracker& t) const;
   std::vector<Tracker> trackers_;
+  std::vector<MetricValue> measured_;  // set_measured()
   const Scenario& scenario_;
 };
 

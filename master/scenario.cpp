@@ -38,6 +38,15 @@
 //                                           #   required there); unit: text
 //   pass:                                   # optional list of criteria
 //     - {metric: time_to_arrest, below: 60} #   a declared metric; below and/or above
+//     - {metric: rk4_vs_ref.r, below: 1e-6} #   or pair.variable of a comparison: its
+//                                           #   largest divergence over the run
+//   compare:                                # optional list of verification pairs
+//     - {name: rk4_vs_ref, a: body_rk4, b: reference, variables: [r, q, omega]}
+//                                           #   a, b: two different declared components;
+//                                           #   variables: exact names or structured
+//                                           #   prefixes (at least one, no repeats);
+//                                           #   name optional (default a_vs_b), unique,
+//                                           #   letters, digits, _ and -
 //
 // Rules that hold everywhere:
 // - Unknown keys are errors at every level; so are duplicate keys.
@@ -98,6 +107,12 @@ ScenarioError::ScenarioError(const Mark& where, const std::string& field_path,
 const ComponentSpec* Scenario::find_component(const std::string& component_name) const {
   for (const ComponentSpec& c : components)
     if (c.name == component_name) return &c;
+  return nullptr;
+}
+
+const Comparison* Scenario::find_comparison(const std::string& comparison_name) const {
+  for (const Comparison& c : compare)
+    if (c.name == comparison_name) return &c;
   return nullptr;
 }
 
@@ -309,6 +324,7 @@ class Loader {
   void read_drill(const Value& v);
   void read_metrics(const Value& v);
   void read_pass(const Value& v);
+  void read_compare(const Value& v);
 
   std::filesystem::path path_;
   std::string file_;
@@ -737,6 +753,27 @@ void Loader::read_pass(const Value& v) {
       declared = declared || m.name == c.metric;
       names.push_back(m.name);
     }
+    if (const std::size_t dot = c.metric.find('.'); !declared && dot != std::string::npos) {
+      // pair.variable: the largest divergence of a compared variable.
+      const std::string pair = c.metric.substr(0, dot);
+      const std::string variable = c.metric.substr(dot + 1);
+      const Comparison* comparison = s_.find_comparison(pair);
+      std::vector<std::string> pairs, compared;
+      for (const Comparison& k : s_.compare) pairs.push_back(k.name);
+      if (comparison == nullptr)
+        fail(metric.mark, metric.field,
+             "unknown comparison " + in_quotes(pair) + " in " + in_quotes(c.metric) +
+                 (pairs.empty() ? " (no comparisons declared)"
+                                : " (declared: " + join(pairs) + ")"));
+      for (const ComparedVariable& k : comparison->variables) {
+        declared = declared || k.name == variable;
+        compared.push_back(k.name);
+      }
+      if (!declared)
+        fail(metric.mark, metric.field,
+             "comparison " + in_quotes(pair) + " does not compare " + in_quotes(variable) +
+                 " (it compares " + join(compared) + ")");
+    }
     if (!declared)
       fail(metric.mark, metric.field,
            "unknown metric " + in_quotes(c.metric) +
@@ -752,6 +789,48 @@ void Loader::read_pass(const Value& v) {
            "can never pass: above " + above->node.Scalar() + " and below " + below->node.Scalar() +
                " leave nothing between");
     s_.pass.push_back(std::move(c));
+  }
+}
+
+void Loader::read_compare(const Value& v) {
+  std::map<std::string, std::string> declared;  // comparison name -> the field declaring it
+  for (const Value& item : items(v, "a list of comparisons {name, a, b, variables}")) {
+    const Fields f(*this, item, {"name", "a", "b", "variables"});
+    Comparison c;
+    c.mark = item.key_mark;
+    const Value& a = f.require("a", " (the first component compared)");
+    const Value& b = f.require("b", " (the component 'a' is compared with)");
+    c.a = text(a, "a component name");
+    c.a_mark = a.mark;
+    check_component(c.a, a);
+    c.b = text(b, "a component name");
+    c.b_mark = b.mark;
+    check_component(c.b, b);
+    if (c.a == c.b)
+      fail(b.mark, b.field,
+           "compares component " + in_quotes(c.a) + " with itself (a and b must differ)");
+
+    const Value* name = f.get("name");
+    c.name = name != nullptr ? text(*name, "a comparison name") : c.a + "_vs_" + c.b;
+    const Mark& name_mark = name != nullptr ? name->mark : item.key_mark;
+    const std::string name_field = name != nullptr ? name->field : item.field;
+    if (!is_name(c.name))
+      fail(name_mark, name_field,
+           "invalid comparison name " + in_quotes(c.name) + " (use letters, digits, _ and -)");
+    if (auto [first, inserted] = declared.emplace(c.name, item.field); !inserted)
+      fail(name_mark, name_field,
+           "comparison " + in_quotes(c.name) + " is declared twice (first: " + first->second + ")");
+
+    const Value& variables = f.require("variables", " (what to compare)");
+    std::map<std::string, std::string> listed;  // variable -> its field
+    for (const Value& variable : variable_list(variables, "a list of variable names")) {
+      const std::string n = variable.node.Scalar();
+      if (auto [first, inserted] = listed.emplace(n, variable.field); !inserted)
+        fail(variable.mark, variable.field,
+             "variable " + in_quotes(n) + " is listed twice (first: " + first->second + ")");
+      c.variables.push_back(ComparedVariable{n, variable.mark});
+    }
+    s_.compare.push_back(std::move(c));
   }
 }
 
@@ -795,7 +874,7 @@ Scenario Loader::load() {
   if (top.mark.line == 0) top.mark = top.key_mark = start;
   const Fields f(*this, top,
                  {"scenario", "description", "time", "algorithm", "components", "connections",
-                  "record", "drill", "metrics", "pass"});
+                  "record", "drill", "metrics", "pass", "compare"});
 
   const Value& name = f.require("scenario");
   s_.name = text(name, "a scenario name");
@@ -824,6 +903,8 @@ Scenario Loader::load() {
   if (const Value* record = f.get("record"); present(record)) read_record(*record);
   if (const Value* drill = f.get("drill"); present(drill)) read_drill(*drill);
   if (const Value* metrics = f.get("metrics"); present(metrics)) read_metrics(*metrics);
+  // Before pass: a criterion may name a compared variable.
+  if (const Value* compare = f.get("compare"); present(compare)) read_compare(*compare);
   if (const Value* pass = f.get("pass"); present(pass)) read_pass(*pass);
   return std::move(s_);
 }

@@ -120,6 +120,21 @@ struct Criterion {
   Mark mark;
 };
 
+// A verification pair: two components with the same interface, run side by side in one
+// run and compared every macro-step (master/comparison.h resolves and measures it).
+struct ComparedVariable {
+  std::string name;  // an exact variable name or a structured prefix ("r", "q", "energy")
+  Mark mark;
+};
+
+struct Comparison {
+  std::string name;  // unique among the comparisons, no dots; default "<a>_vs_<b>"
+  std::string a, b;  // two different declared components
+  std::vector<ComparedVariable> variables;  // at least one, no repeats
+  Mark mark;                                // of the entry
+  Mark a_mark, b_mark;                      // of the values of a and b
+};
+
 struct Scenario {
   std::string name;
   std::string description;
@@ -132,8 +147,12 @@ struct Scenario {
   std::optional<Drill> drill;
   std::vector<Metric> metrics;
   std::vector<Criterion> pass;
+  // Verification pairs. A criterion's metric may also name "pair.variable": the largest
+  // divergence of that measure over the run.
+  std::vector<Comparison> compare;
 
   const ComponentSpec* find_component(const std::string& name) const;
+  const Comparison* find_comparison(const std::string& name) const;
 };
 
 // Throws ScenarioError for the first problem found.

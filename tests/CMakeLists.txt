@@ -5,6 +5,7 @@ function(lifeline_add_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE GTest::gtest_main GTest::gmock ${ARG_LIBRARIES}
                         lifeline_warnings)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/common)
   target_compile_definitions(${name} PRIVATE
     LIFELINE_FMU_DIR="${LIFELINE_FMU_DIR}"
     LIFELINE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"

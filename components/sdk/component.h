@@ -129,6 +129,10 @@ class Component {
   virtual void update_outputs() {}
   // Called after a state was restored (SetFMUstate): rebuild data derived from parameters.
   virtual void restored() {}
+  // Called after the state was saved (GetFMUstate): a component whose integrator carries
+  // history beyond its declared variables restarts it here, so that the run from the save
+  // point and a run from the restored state are the same.
+  virtual void state_saved() {}
   // The directory of the FMU's resources (from fmuResourceLocation), empty if none.
   void set_resource_dir(std::string dir) { resource_dir_ = std::move(dir); }
   const std::string& resource_dir() const { return resource_dir_; }

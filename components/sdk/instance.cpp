@@ -554,6 +554,7 @@ fmi2Status Instance::get_fmu_state(fmi2FMUstate* state) {
     if (!s) s = new Snapshot;  // else overwrite the one given, as the standard says
     save(*s);
     *state = s;
+    component_->state_saved();
     return fmi2OK;
   });
 }

@@ -6,6 +6,7 @@
 
 #include "co_simulation.h"
 #include "commands.h"
+#include "comparison.h"
 #include "run_setup.h"
 #include "scenario.h"
 #include "wiring.h"
@@ -27,6 +28,7 @@ void add_check_command(CLI::App& app, int& exit_code) {
       const master::Scenario scenario = master::load_scenario(*file);
       std::filesystem::create_directories(tmp);
       master::Plan plan = prepare_plan(scenario, tmp / "drill.script");
+      const auto comparisons = master::plan_comparisons(scenario, plan);
       auto log = spdlog::default_logger();
       master::CoSimulation sim(scenario, plan, fmu_log_sink(log));
       sim.initialize();

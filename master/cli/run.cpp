@@ -12,6 +12,7 @@
 
 #include "co_simulation.h"
 #include "commands.h"
+#include "comparison.h"
 #include "drill_report.h"
 #include "run_setup.h"
 #include "scenario.h"
@@ -76,8 +77,10 @@ void add_run_command(CLI::App& app, int& exit_code) {
 
     std::optional<master::Plan> plan;
     std::unique_ptr<master::CoSimulation> sim;
+    std::vector<master::ComparisonPlan> comparisons;
     try {
       plan = prepare_plan(scenario, dir / "drill.script");
+      comparisons = master::plan_comparisons(scenario, *plan);
       sim = std::make_unique<master::CoSimulation>(scenario, *plan, fmu_log_sink(log));
       sim->initialize();
     } catch (const std::exception& e) {
@@ -93,19 +96,44 @@ void add_run_command(CLI::App& app, int& exit_code) {
 
     master::ResultWriter results(dir / "results.csv", sim->column_names());
     master::DrillScore score(scenario, *plan, *sim);
+    // A verification study: the divergence of each compared pair, row by row beside
+    // results.csv, with its plot and table after the run.
+    std::unique_ptr<master::DivergenceStudy> study;
+    std::unique_ptr<master::ResultWriter> divergence;
+    if (!comparisons.empty()) {
+      study =
+          std::make_unique<master::DivergenceStudy>(scenario, *plan, std::move(comparisons), *sim);
+      divergence =
+          std::make_unique<master::ResultWriter>(dir / "divergence.csv", study->column_names());
+      study->write_rows_to(divergence.get());
+    }
     master::RunOptions options;
     options.realtime = o->realtime;
     options.speed = o->speed;
     options.progress = !o->no_progress && ::isatty(STDERR_FILENO);
     const master::RunSummary summary =
-        sim->run(results, options, [&](std::int64_t t, std::int64_t h) { score.observe(t, h); });
+        sim->run(results, options, [&](std::int64_t t, std::int64_t h) {
+          score.observe(t, h);
+          if (study) study->observe(t, h);
+        });
     if (summary.failed)
       log->error("{}", summary.failure);
     else if (summary.ended_by_component)
       log->warn("{}", summary.failure);
 
+    std::string study_report;
+    if (study) {
+      for (const auto& r : study->results()) score.set_measured(r.column, r.max);
+      const std::filesystem::path plot = dir / "divergence.svg";
+      std::ofstream svg(plot);
+      svg << study->svg();
+      if (!svg.flush()) log->error("cannot write {}", plot.string());
+      study_report = study->report(summary) + "  Divergence: " + divergence->file().string() +
+                     ", " + plot.string() + "\n";
+    }
     const std::string report =
-        master::drill_report(scenario, score, summary, (dir / "results.csv").string());
+        master::drill_report(scenario, score, summary, (dir / "results.csv").string()) +
+        study_report;
     std::ofstream(dir / "report.txt") << report;
     std::cout << report << std::flush;
     exit_code = summary.failed ? 3 : (score.passed() ? 0 : 1);

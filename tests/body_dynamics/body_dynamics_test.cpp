@@ -2,7 +2,9 @@
 // model: closed forms of constant thrust, spin, constant torque, Clohessy-Wiltshire, the
 // axisymmetric and the general (Jacobi elliptic) torque-free body; invariants over an hour and
 // the observed orders of convergence; sub-stepping; validation; no allocation in step().
+// The closed forms themselves are in oracles.h (shared with the CVODE reference's tests).
 #include "body_dynamics.h"
+#include "allocation_counter.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -21,34 +23,19 @@
 #include <string>
 #include <vector>
 
+#include "oracles.h"
+
 namespace bd = lifeline::body_dynamics;
 using bd::Integrator;
 using bd::Quat;
 using bd::Vec3;
 
-// ---- Allocation counter: every operator new in this program goes through here. ------------
-// noinline: inlined into gtest's own new/delete pairs, the visible malloc/free would trip GCC's
-// -Wmismatched-new-delete at -O2.
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-[[gnu::noinline]] void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-[[gnu::noinline]] void operator delete(void* p) noexcept {
-  std::free(p);
-}
-[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
+using lifeline::testing::allocation_count;
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-constexpr double kEps = std::numeric_limits<double>::epsilon();
+using namespace lifeline::oracles;
+
 constexpr double kIssN = 0.00113;  // rad/s, the ISS mean motion (REFERENCE section 7)
 constexpr std::array<Integrator, 2> kIntegrators = {Integrator::semi_implicit_euler,
                                                     Integrator::rk4};
@@ -68,17 +55,6 @@ long steps(double t, double h) {
   return std::lround(t / h);
 }
 
-// Rotation angle between two attitudes, 2 atan2(|vec|, |w|) of qa^-1 (x) qb: insensitive to the
-// q = -q ambiguity and well conditioned near zero (unlike 2 acos |w|).
-double attitude_error(const Quat& a, const Quat& b) {
-  const Quat d = a.conjugate() * b.normalized();
-  return 2.0 * std::atan2(d.vec().norm(), std::abs(d.w()));
-}
-
-Quat about_axis(double angle, const Vec3& axis) {
-  return Quat(Eigen::AngleAxisd(angle, axis.normalized()));
-}
-
 // Least-squares slope of log e against log h: the observed order of convergence.
 double loglog_slope(const std::vector<double>& h, const std::vector<double>& e) {
   double sx = 0, sy = 0, sxx = 0, sxy = 0;
@@ -93,98 +69,6 @@ double loglog_slope(const std::vector<double>& h, const std::vector<double>& e) 
   }
   return (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
-
-// ---- Jacobi elliptic functions, written here independently of the model --------------------
-// Amplitude am(u | m), m = k^2 < 1, by the descending Landen transformation, i.e. the
-// arithmetic-geometric mean of Abramowitz & Stegun 16.4.3: a0 = 1, b0 = sqrt(1 - m), c0 = sqrt(m),
-// iterate to c_N ~ 0, phi_N = 2^N a_N u, phi_{n-1} = (phi_n + asin(c_n / a_n sin phi_n)) / 2.
-struct Agm {
-  std::array<double, 32> a{}, c{};
-  int n = 0;
-};
-
-Agm agm(double m) {
-  Agm r;
-  r.a[0] = 1.0;
-  r.c[0] = std::sqrt(m);
-  double b = std::sqrt(1.0 - m);
-  while (std::abs(r.c[r.n]) > kEps * r.a[r.n] && r.n < 31) {
-    const double a = r.a[r.n];
-    r.a[r.n + 1] = 0.5 * (a + b);
-    r.c[r.n + 1] = 0.5 * (a - b);
-    b = std::sqrt(a * b);
-    ++r.n;
-  }
-  return r;
-}
-
-double jacobi_am(double u, double m) {
-  const Agm g = agm(m);
-  double phi = std::ldexp(g.a[g.n] * u, g.n);
-  for (int i = g.n; i > 0; --i) phi = 0.5 * (phi + std::asin(g.c[i] / g.a[i] * std::sin(phi)));
-  return phi;
-}
-
-struct SnCnDn {
-  double sn, cn, dn;
-};
-
-SnCnDn jacobi(double u, double k) {
-  const double phi = jacobi_am(u, k * k);
-  const double sn = std::sin(phi);
-  return {sn, std::cos(phi), std::sqrt(1.0 - k * k * sn * sn)};  // dn as REFERENCE 4.3 says
-}
-
-// F(phi | k) for phi in (-pi, pi]: std::ellint_1 on [0, pi/2] and F(pi - x) = 2K - F(x).
-double ellint_f(double phi, double k) {
-  const double a = std::abs(phi);
-  const double f = a <= 0.5 * kPi ? std::ellint_1(k, a)
-                                  : 2.0 * std::comp_ellint_1(k) - std::ellint_1(k, kPi - a);
-  return std::copysign(f, phi);
-}
-
-// Torque-free motion of a body with I1 < I2 < I3 (Landau & Lifshitz, Mechanics section 37; the
-// REFERENCE 4.3 formulas): omega = (A1 cn tau, A2 sn tau, A3 dn tau), tau = lambda t + tau0, for
-// H^2 > 2 T I2. For H^2 < 2 T I2 the same formulas hold after relabelling (1, 2, 3) -> (3, 2, 1)
-// with omega_2 negated: with (wa, wb, wc) = (w3, -w2, w1), (Ia, Ib, Ic) = (I3, I2, I1), each line
-// of (9) keeps its form, e.g. Ia wa' = (I1 - I2) w1 w2 = (Ib - Ic) wb wc. A1, A2 > 0; the sign of
-// A3 is that of the (never vanishing) third component; lambda, with its sign, follows from the
-// first line of (9): -I1 A1 lambda sn dn = (I2 - I3) A2 A3 sn dn; tau0 puts (cn, sn) at omega0.
-class TorqueFree {
- public:
-  TorqueFree(const Vec3& inertia, const Vec3& omega0) {
-    const double t2 = inertia.cwiseProduct(omega0).dot(omega0);  // 2T
-    const double h2 = inertia.cwiseProduct(omega0).squaredNorm();
-    swapped_ = h2 < t2 * inertia.y();
-    const Vec3 i = swapped_ ? Vec3(inertia.z(), inertia.y(), inertia.x()) : inertia;
-    const Vec3 w = relabel(omega0);
-    a_.x() = std::sqrt((t2 * i.z() - h2) / (i.x() * (i.z() - i.x())));
-    a_.y() = std::sqrt((t2 * i.z() - h2) / (i.y() * (i.z() - i.y())));
-    a_.z() = std::copysign(std::sqrt((h2 - t2 * i.x()) / (i.z() * (i.z() - i.x()))), w.z());
-    k_ = std::sqrt((i.y() - i.x()) * (t2 * i.z() - h2) / ((i.z() - i.y()) * (h2 - t2 * i.x())));
-    lambda_ = (i.z() - i.y()) * a_.y() * a_.z() / (i.x() * a_.x());
-    lambda_formula_ = std::sqrt((i.z() - i.y()) * (h2 - t2 * i.x()) / (i.x() * i.y() * i.z()));
-    tau0_ = ellint_f(std::atan2(w.y() / a_.y(), w.x() / a_.x()), k_);
-  }
-
-  Vec3 omega(double t) const {
-    const SnCnDn j = jacobi(lambda_ * t + tau0_, k_);
-    return relabel(Vec3(a_.x() * j.cn, a_.y() * j.sn, a_.z() * j.dn));
-  }
-  double k() const { return k_; }
-  double lambda() const { return lambda_; }
-  double lambda_formula() const { return lambda_formula_; }
-  double tau0() const { return tau0_; }
-  const Vec3& amplitudes() const { return a_; }
-  double quarter() const { return std::comp_ellint_1(k_); }  // K(k)
-  double period() const { return 4.0 * quarter() / std::abs(lambda_); }
-
- private:
-  Vec3 relabel(const Vec3& w) const { return swapped_ ? Vec3(w.z(), -w.y(), w.x()) : w; }
-  bool swapped_ = false;
-  Vec3 a_;
-  double k_ = 0, lambda_ = 0, lambda_formula_ = 0, tau0_ = 0;
-};
 
 bd::Parameters free_body(const Vec3& inertia, const Vec3& omega0, Integrator integrator,
                          double max_step) {
@@ -326,43 +210,6 @@ TEST(ConstantTorque, TurnsAboutTheBodyAxisByHalfAlphaTSquared) {
 
 // ---- 3. Clohessy-Wiltshire -------------------------------------------------------------------
 
-struct CwCase {
-  const char* label;
-  Vec3 v0;
-  std::function<Vec3(double)> r;  // closed form
-  std::function<Vec3(double)> v;
-  std::function<Vec3(double)> a;
-};
-
-std::vector<CwCase> cw_cases(double n, double v0) {
-  return {
-      {"radial", Vec3(v0, 0, 0),
-       [=](double t) {
-         return Vec3(v0 / n * std::sin(n * t), 2.0 * v0 / n * (std::cos(n * t) - 1.0), 0.0);
-       },
-       [=](double t) { return Vec3(v0 * std::cos(n * t), -2.0 * v0 * std::sin(n * t), 0.0); },
-       [=](double t) {
-         return Vec3(-v0 * n * std::sin(n * t), -2.0 * v0 * n * std::cos(n * t), 0.0);
-       }},
-      {"along-track", Vec3(0, v0, 0),
-       [=](double t) {
-         return Vec3(2.0 * v0 / n * (1.0 - std::cos(n * t)),
-                     4.0 * v0 / n * std::sin(n * t) - 3.0 * v0 * t, 0.0);
-       },
-       [=](double t) {
-         return Vec3(2.0 * v0 * std::sin(n * t), 4.0 * v0 * std::cos(n * t) - 3.0 * v0, 0.0);
-       },
-       [=](double t) {
-         return Vec3(2.0 * v0 * n * std::cos(n * t), -4.0 * v0 * n * std::sin(n * t), 0.0);
-       }},
-      // z'' = -n^2 z: a harmonic oscillator.
-      {"cross-track", Vec3(0, 0, v0),
-       [=](double t) { return Vec3(0.0, 0.0, v0 / n * std::sin(n * t)); },
-       [=](double t) { return Vec3(0.0, 0.0, v0 * std::cos(n * t)); },
-       [=](double t) { return Vec3(0.0, 0.0, -v0 * n * std::sin(n * t)); }},
-  };
-}
-
 TEST(ClohessyWiltshire, PushesFollowTheClosedForms) {
   const double n = kIssN;
   const double v0 = 0.3;
@@ -449,29 +296,26 @@ TEST(ClohessyWiltshire, ThrustAddsToTheOrbitalTerms) {
 // ---- 4. Torque-free axisymmetric body ----------------------------------------------------
 
 TEST(TorqueFree, AxisymmetricBodyPrecessesAtOmegaFromEulersEquations) {
-  // I1 = I2 = Ip: (9) gives w3' = 0, w1' = -W w2, w2' = W w1 with W = (I3 - Ip) w3 / Ip, so
-  // w1 + i w2 = w_perp e^{i W t} (negative W here: the body is prolate). Attitude: the body
-  // rate splits as omega = (|H| / Ip) h_b - W e3, so R(t) = rot(|H| t / Ip about h_wcs) R0
-  // rot(-W t about e3), i.e. q(t) = qA (x) q0 (x) qB.
+  // The closed form (Axisymmetric in oracles.h): w1 + i w2 = w_perp e^{i W t}, W = (I3 - Ip)
+  // w3 / Ip (negative here: the body is prolate), q(t) = rot(|H| t / Ip about h_wcs) q0
+  // rot(-W t about e3).
   const Vec3 inertia(55.0, 55.0, 15.0);
   const Vec3 w0(0.1, 0.0, 0.5);
-  const double ip = inertia.x();
-  const double big_w = (inertia.z() - ip) * w0.z() / ip;
   const double h = 1e-3;
   const double t = 60.0;
   const long n = steps(t, h);
   const Quat q0 = about_axis(0.7, Vec3(1.0, -2.0, 0.5));
-  const Vec3 h_wcs = q0 * inertia.cwiseProduct(w0);
+  const Axisymmetric exact(inertia, w0, q0);
+  const double big_w = exact.precession_rate();
   for (Integrator integrator : kIntegrators) {
     SCOPED_TRACE(name(integrator));
     bd::Parameters p = free_body(inertia, w0, integrator, h);
     p.q0 = q0;
     const bd::State s = run(p, bd::Inputs{}, h, n);
     const std::complex<double> z0(w0.x(), w0.y());
-    const std::complex<double> z_exact = z0 * std::exp(std::complex<double>(0.0, big_w * t));
+    const std::complex<double> z_exact(exact.omega(t).x(), exact.omega(t).y());
     const std::complex<double> z(s.omega.x(), s.omega.y());
-    const Quat q_exact =
-        about_axis(h_wcs.norm() / ip * t, h_wcs) * q0 * about_axis(-big_w * t, Vec3::UnitZ());
+    const Quat q_exact = exact.q(t);
     const double err_w = std::abs(z - z_exact);
     const double err_q = attitude_error(s.q, q_exact);
     std::printf("[ measured ] axisymmetric %-19s 60 s: |d omega| = %.2e rad/s, attitude %.2e rad\n",
@@ -533,16 +377,14 @@ TEST(TorqueFree, IntermediateAxisFlipsWithTheJacobiPeriod) {
   EXPECT_NEAR(exact.lambda(), exact.lambda_formula(), 1e-14);
   EXPECT_LT((exact.omega(0.0) - w0).norm(), 1e-13);
   const double T = exact.period();
-  const double K = exact.quarter();
   // omega_2 = A2 sn(lambda t + tau0) vanishes where the argument is 2 j K.
-  const std::array<double, 4> zeros = {
-      (2 * K - exact.tau0()) / exact.lambda(), (4 * K - exact.tau0()) / exact.lambda(),
-      (6 * K - exact.tau0()) / exact.lambda(), (8 * K - exact.tau0()) / exact.lambda()};
+  const std::array<double, 4> zeros = {exact.flip_time(1), exact.flip_time(2), exact.flip_time(3),
+                                       exact.flip_time(4)};
   // omega_1 = A1 cn vanishes, and omega_2 = A2 sn peaks, where the argument is K: at t_peak.
   // The flips of omega_2 come a quarter and three quarters of a period later.
   // (Not at T/4 and 3T/4 from t = 0: near the separatrix cn decays slowly, so omega_1 = 0.01
   // leaves the argument tau0 about 0.66 short of K.)
-  const double t_peak = (K - exact.tau0()) / exact.lambda();
+  const double t_peak = exact.peak_time(0);
   EXPECT_GT(t_peak, 0.0);  // omega_2 is still growing at t = 0 (omega_1 omega_3 > 0)
 
   const double h = 1e-3;
@@ -798,19 +640,19 @@ TEST(Step, AllocatesNothing) {
   for (Integrator integrator : kIntegrators) {
     const bd::Parameters p = busy_parameters(integrator);
     bd::State s = bd::initial_state(p);
-    const long before = g_allocations.load();
+    const long before = allocation_count();
     for (int i = 0; i < 100; ++i) bd::step(p, s, kBusyInputs, 0.01);
     const bd::Derivative d = bd::derivative(p, s, kBusyInputs);
     const double e = bd::kinetic_energy(p, s) + bd::angular_momentum_wcs(p, s).norm();
-    const long after = g_allocations.load();
+    const long after = allocation_count();
     EXPECT_EQ(after, before) << name(integrator);
     EXPECT_TRUE(std::isfinite(e + d.v_dot.norm()));
   }
   // The counter does count (so the check above is not vacuous).
-  const long before = g_allocations.load();
+  const long before = allocation_count();
   void* probe = ::operator new(16);  // a call, not a new-expression: it cannot be elided
   ::operator delete(probe);
-  EXPECT_GT(g_allocations.load(), before);
+  EXPECT_GT(allocation_count(), before);
 }
 
 // ---- Outputs: energy, angular momentum, derivative ---------------------------------------

@@ -17,3 +17,13 @@ lifeline_add_test(co_simulation_test SOURCES co_simulation_test.cpp
                   DEPENDS body_dynamics_fmu panel_logic_fmu devices_fmu ${LIFELINE_TEST_FMUS})
 lifeline_add_test(run_command_test SOURCES run_command_test.cpp
                   DEPENDS lifeline ${LIFELINE_TEST_FMUS})
+
+# Verification studies (`compare`): closed forms on the test FMUs and body_dynamics, the
+# errors, and `lifeline run` on scenarios/verify_body.yaml shortened to 20 s.
+lifeline_add_test(comparison_test SOURCES comparison_test.cpp
+                  LIBRARIES lifeline_master lifeline_test_allocations
+                  DEPENDS lifeline body_dynamics_fmu panel_logic_fmu devices_fmu
+                          ${LIFELINE_TEST_FMUS})
+if(TARGET body_reference_fmu)
+  add_dependencies(comparison_test body_reference_fmu)
+endif()

@@ -18,12 +18,14 @@
 #include "co_simulation.h"
 #include "drill_report.h"
 #include "scenario.h"
+#include "test_files.h"
 #include "wiring.h"
 
 namespace fs = std::filesystem;
 using namespace lifeline::master;
 
 using lifeline::testing::allocation_count;
+using lifeline::testing::read_csv;
 
 namespace {
 
@@ -58,26 +60,6 @@ class Master : public ::testing::Test {
       return e.what();
     }
     return "no error";
-  }
-  std::vector<std::vector<double>> read_csv(const fs::path& file,
-                                            std::vector<std::string>* header) {
-    std::ifstream in(file);
-    std::string line;
-    std::getline(in, line);
-    if (header) {
-      std::stringstream ss(line);
-      std::string cell;
-      while (std::getline(ss, cell, ',')) header->push_back(cell);
-    }
-    std::vector<std::vector<double>> rows;
-    while (std::getline(in, line)) {
-      std::vector<double> row;
-      std::stringstream ss(line);
-      std::string cell;
-      while (std::getline(ss, cell, ',')) row.push_back(std::stod(cell));
-      rows.push_back(row);
-    }
-    return rows;
   }
   // Runs a scenario in-process to its end and returns the CSV rows.
   std::vector<std::vector<double>> run(const std::string& text, RunSummary* out = nullptr) {

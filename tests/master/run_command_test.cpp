@@ -11,7 +11,10 @@
 #include <sstream>
 #include <string>
 
+#include "test_files.h"
+
 namespace fs = std::filesystem;
+using lifeline::testing::slurp;
 
 namespace {
 
@@ -29,13 +32,6 @@ Result lifeline(const std::string& args) {
   const int status = pclose(p);
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 class RunCommand : public ::testing::Test {

@@ -400,7 +400,7 @@ TEST_F(ScenarioTest, OneDocumentOnly) {
 TEST_F(ScenarioTest, UnknownKeysAtEveryLevelSayWhatIsAllowed) {
   EXPECT_SCENARIO_ERROR(kBase + "algoritm: jacobi\n", 7, 1, "",
                         "unknown key 'algoritm' (expected scenario, description, time, algorithm, "
-                        "components, connections, record, drill, metrics, pass)");
+                        "components, connections, record, drill, metrics, pass, compare)");
   const ScenarioError e = error_of(kHead +
                                    "  body:\n"
                                    "    fmu: body_dynamics\n"
@@ -908,6 +908,139 @@ TEST(ParseSecondsNs, RejectsWhatIsNotAWholeNanosecondNumber) {
     std::int64_t value = -12345;
     EXPECT_FALSE(parse_seconds_ns(text, value)) << text;
     EXPECT_EQ(value, -12345) << text;  // left alone
+  }
+}
+
+}  // namespace
+}  // namespace lifeline::master
+
+// ---- Verification pairs (compare) ---------------------------------------------------------
+
+namespace lifeline::master {
+namespace {
+
+const std::string kCompare = kBase + "compare:\n";  // pairs from line 8 on
+
+TEST_F(ScenarioTest, CompareLoadsEveryPairAsWritten) {
+  const fs::path path = write(kCompare +
+                              "  - {name: fast, a: body, b: panel, variables: [r, q.w, omega]}\n"
+                              "  - a: panel\n"
+                              "    b: body\n"
+                              "    variables: energy\n"
+                              "pass:\n"
+                              "  - {metric: fast.q.w, below: 1e-3}\n"
+                              "  - {metric: panel_vs_body.energy, above: 0}\n");
+  const Scenario s = load_scenario(path);
+  ASSERT_EQ(s.compare.size(), 2u);
+  const Comparison& c = s.compare[0];
+  EXPECT_EQ(c.name, "fast");
+  EXPECT_EQ(c.a, "body");
+  EXPECT_EQ(c.b, "panel");
+  ASSERT_EQ(c.variables.size(), 3u);
+  EXPECT_EQ(c.variables[1].name, "q.w");
+  EXPECT_EQ(c.variables[1].mark.str(), path.string() + ":8:52");
+  EXPECT_EQ(c.mark.str(), path.string() + ":8:5");
+  EXPECT_EQ(c.a_mark.str(), path.string() + ":8:21");
+  EXPECT_EQ(c.b_mark.str(), path.string() + ":8:30");
+  EXPECT_EQ(s.compare[1].name, "panel_vs_body");  // the default: a_vs_b
+  ASSERT_EQ(s.compare[1].variables.size(), 1u);
+  EXPECT_EQ(s.compare[1].variables[0].name, "energy");
+  EXPECT_EQ(s.find_comparison("fast"), &s.compare[0]);
+  EXPECT_EQ(s.find_comparison("slow"), nullptr);
+  ASSERT_EQ(s.pass.size(), 2u);
+  EXPECT_EQ(s.pass[0].metric, "fast.q.w");
+
+  // Left empty it is absent.
+  EXPECT_TRUE(load_scenario(write(kCompare)).compare.empty());
+}
+
+TEST_F(ScenarioTest, ComparePairsNameDeclaredComponents) {
+  EXPECT_SCENARIO_ERROR(kCompare + "  - {a: body, b: bdy, variables: [r]}\n", 8, 18, "compare[0].b",
+                        "unknown component 'bdy' (declared: body, panel, operator)");
+  EXPECT_SCENARIO_ERROR(kCompare + "  - {a: [body], b: panel, variables: [r]}\n", 8, 9,
+                        "compare[0].a", "expected a component name, got a list");
+}
+
+TEST_F(ScenarioTest, CompareNeedsTwoDifferentComponents) {
+  EXPECT_SCENARIO_ERROR(kCompare + "  - {a: body, b: body, variables: [r]}\n", 8, 18,
+                        "compare[0].b",
+                        "compares component 'body' with itself (a and b must differ)");
+  EXPECT_SCENARIO_ERROR(kCompare + "  - {a: body, variables: [r]}\n", 8, 5, "compare[0]",
+                        "missing required field 'b'");
+}
+
+TEST_F(ScenarioTest, CompareNeedsVariables) {
+  EXPECT_SCENARIO_ERROR(kCompare + "  - {a: body, b: panel}\n", 8, 5, "compare[0]",
+                        "missing required field 'variables' (what to compare)");
+  EXPECT_SCENARIO_ERROR(kCompare + "  - {a: body, b: panel, variables: []}\n", 8, 36,
+                        "compare[0].variables", "expected at least one variable");
+  EXPECT_SCENARIO_ERROR(kCompare + "  - {a: body, b: panel, variables: [r, '']}\n", 8, 40,
+                        "compare[0].variables[1]", "a variable name cannot be empty");
+}
+
+TEST_F(ScenarioTest, CompareVariableListedTwice) {
+  EXPECT_SCENARIO_ERROR(kCompare + "  - {a: body, b: panel, variables: [r, q, r]}\n", 8, 43,
+                        "compare[0].variables[2]",
+                        "variable 'r' is listed twice (first: compare[0].variables[0])");
+}
+
+TEST_F(ScenarioTest, CompareNamesAreUnique) {
+  EXPECT_SCENARIO_ERROR(kCompare +
+                            "  - {name: p, a: body, b: panel, variables: [r]}\n"
+                            "  - {name: p, a: panel, b: body, variables: [q]}\n",
+                        9, 12, "compare[1].name",
+                        "comparison 'p' is declared twice (first: compare[0])");
+  // A default name counts too; the entry is the place.
+  EXPECT_SCENARIO_ERROR(kCompare +
+                            "  - {name: body_vs_panel, a: body, b: operator, variables: [r]}\n"
+                            "  - {a: body, b: panel, variables: [q]}\n",
+                        9, 5, "compare[1]",
+                        "comparison 'body_vs_panel' is declared twice (first: compare[0])");
+}
+
+TEST_F(ScenarioTest, CompareNameIsLettersDigitsUnderscoreAndDash) {
+  EXPECT_SCENARIO_ERROR(kCompare + "  - {name: a.b, a: body, b: panel, variables: [r]}\n", 8, 12,
+                        "compare[0].name",
+                        "invalid comparison name 'a.b' (use letters, digits, _ and -)");
+}
+
+TEST_F(ScenarioTest, CompareUnknownKeysAndShape) {
+  EXPECT_SCENARIO_ERROR(kCompare + "  - {a: body, b: panel, variables: [r], tolerance: 1}\n", 8, 41,
+                        "compare[0]", "unknown key 'tolerance' (expected name, a, b, variables)");
+  EXPECT_SCENARIO_ERROR(kBase + "compare: {a: body, b: panel}\n", 7, 10, "compare",
+                        "expected a list of comparisons {name, a, b, variables}, got a mapping");
+}
+
+TEST_F(ScenarioTest, PassOnAComparedVariable) {
+  const std::string pair =
+      kCompare + "  - {name: p, a: body, b: panel, variables: [r, q]}\npass:\n";
+  EXPECT_SCENARIO_ERROR(pair + "  - {metric: s.r, below: 1}\n", 10, 14, "pass[0].metric",
+                        "unknown comparison 's' in 's.r' (declared: p)");
+  EXPECT_SCENARIO_ERROR(pair + "  - {metric: p.omega, below: 1}\n", 10, 14, "pass[0].metric",
+                        "comparison 'p' does not compare 'omega' (it compares r, q)");
+  EXPECT_SCENARIO_ERROR(kBase + "pass:\n  - {metric: p.r, below: 1}\n", 8, 14, "pass[0].metric",
+                        "unknown comparison 'p' in 'p.r' (no comparisons declared)");
+}
+
+// Whatever the text of a compare section, loading either succeeds or throws ScenarioError.
+TEST_F(ScenarioTest, CompareNeverCrashesOnMangledInput) {
+  const std::string text = kCompare +
+                           "  - {name: p, a: body, b: panel, variables: [r, q]}\n"
+                           "  - {a: panel, b: operator, variables: energy}\n"
+                           "pass:\n  - {metric: p.q, below: 1e-3}\n";
+  const std::string marks = "{}[]:-, \n\"'&*!#|>?%@`.";
+  for (std::size_t i = kBase.size(); i < text.size(); ++i) {
+    for (const std::string& mangled :
+         {text.substr(0, i), text.substr(0, i) + marks[i % marks.size()] + text.substr(i + 1)}) {
+      const fs::path path = write(mangled);
+      try {
+        load_scenario(path);
+      } catch (const ScenarioError& e) {
+        EXPECT_GE(e.mark.line, 1) << e.what();
+      } catch (const std::exception& e) {
+        ADD_FAILURE() << "not a ScenarioError: " << e.what() << "\nfor:\n" << mangled;
+      }
+    }
   }
 }
 

@@ -1,6 +1,6 @@
-// body_dynamics, panel_logic and devices used only through the FMI 2.0 C API, the way any
-// importer would: dlopen the library from the FMU layout, resolve the 34 functions, read
-// value references from modelDescription.xml, and check the standard's rules.
+// body_dynamics, body_reference, panel_logic and devices used only through the FMI 2.0 C API,
+// the way any importer would: dlopen the library from the FMU layout, resolve the 34 functions,
+// read value references from modelDescription.xml, and check the standard's rules.
 #include <dlfcn.h>
 #include <gtest/gtest.h>
 #include <pugixml.hpp>
@@ -124,7 +124,7 @@ fmi2Component into(const Fmu& f, State s) {
 }
 
 TEST(FmiApi, LibrariesExportOnlyTheFmi2Functions) {
-  for (const char* id : {"body_dynamics", "panel_logic", "devices"}) {
+  for (const char* id : {"body_dynamics", "panel_logic", "devices", "body_reference"}) {
     const std::string cmd = std::string("nm -D --defined-only ") + LIFELINE_FMU_STAGING + "/" + id +
                             "/binaries/linux64/" + id + ".so";
     FILE* p = popen(cmd.c_str(), "r");
@@ -334,7 +334,7 @@ void expect_bit_identical(const std::vector<double>& a, const std::vector<double
 }
 
 TEST(FmiApi, SavedStateGivesIdenticalContinuations) {
-  for (const char* id : {"body_dynamics", "panel_logic"}) {
+  for (const char* id : {"body_dynamics", "panel_logic", "body_reference"}) {
     SCOPED_TRACE(id);
     auto f = open(id);
     fmi2Component c = into(*f, State::step_complete);
@@ -372,6 +372,67 @@ TEST(FmiApi, SavedStateGivesIdenticalContinuations) {
     f->api.fmi2FreeInstance(c);
     f->api.fmi2FreeInstance(other);
   }
+}
+
+// The CVODE reference declares the body's interface (ICD.md) exactly, so a scenario swaps one
+// for the other without touching a connection; driven the same way, it follows the same path.
+TEST(FmiApi, BodyReferenceIsADropInForBodyDynamics) {
+  auto fast = open("body_dynamics");
+  auto ref = open("body_reference");
+  for (const auto& [name, v] : fast->vars) {
+    if (name == "integrator" || name == "max_step") continue;  // the fast body's own
+    ASSERT_TRUE(ref->vars.count(name)) << name;
+    const Fmu::Var& w = ref->vars.at(name);
+    EXPECT_EQ(w.causality, v.causality) << name;
+    EXPECT_EQ(w.variability, v.variability) << name;
+    EXPECT_EQ(w.type, v.type) << name;
+  }
+  fmi2Component a = into(*fast, State::step_complete);
+  fmi2Component b = into(*ref, State::step_complete);
+  const auto ta = continue_run(*fast, a, 0.0, 100);
+  const auto tb = continue_run(*ref, b, 0.0, 100);
+  // Both traces list the Real outputs in name order; the reference has none of its own.
+  ASSERT_EQ(ta.size(), tb.size());
+  double worst = 0;
+  for (size_t i = 0; i < ta.size(); ++i) worst = std::fmax(worst, std::fabs(ta[i] - tb[i]));
+  EXPECT_LT(worst, 1e-6);
+  const fmi2ValueReference counters[] = {ref->vr("cvode.steps"), ref->vr("cvode.rhs_evals")};
+  fmi2Integer n[2] = {0, 0};
+  ASSERT_EQ(ref->api.fmi2GetInteger(b, counters, 2, n), fmi2OK);
+  EXPECT_GE(n[0], 100);   // at least a CVODE step per macro-step
+  EXPECT_GE(n[1], n[0]);  // at least a right-hand side per step
+  fast->api.fmi2FreeInstance(a);
+  ref->api.fmi2FreeInstance(b);
+}
+
+TEST(FmiApi, BodyReferenceReportsBadTolerancesAndCvodeFailures) {
+  auto f = open("body_reference");
+  fmi2Component c = f->instantiate();
+  const fmi2ValueReference rtol = f->vr("rtol");
+  const double bad = 2.0;
+  ASSERT_EQ(f->api.fmi2SetReal(c, &rtol, 1, &bad), fmi2OK);
+  f->api.fmi2SetupExperiment(c, fmi2False, 0, 0, fmi2False, 0);
+  f->api.fmi2EnterInitializationMode(c);
+  g_log.clear();
+  EXPECT_EQ(f->api.fmi2ExitInitializationMode(c), fmi2Error);
+  EXPECT_TRUE(logged("rtol must be in (0, 1), got 2"));
+  f->api.fmi2FreeInstance(c);
+
+  c = f->instantiate();
+  const fmi2ValueReference steps = f->vr("max_num_steps");
+  const fmi2Integer few = 3;
+  ASSERT_EQ(f->api.fmi2SetInteger(c, &steps, 1, &few), fmi2OK);
+  const fmi2ValueReference rates[] = {f->vr("omega0.x"), f->vr("omega0.z")};
+  const double tumble[] = {0.5, 0.5};  // a body at rest would cross 10 s in a few steps
+  ASSERT_EQ(f->api.fmi2SetReal(c, rates, 2, tumble), fmi2OK);
+  f->api.fmi2SetupExperiment(c, fmi2False, 0, 0, fmi2False, 0);
+  f->api.fmi2EnterInitializationMode(c);
+  ASSERT_EQ(f->api.fmi2ExitInitializationMode(c), fmi2OK);
+  g_log.clear();
+  EXPECT_EQ(f->api.fmi2DoStep(c, 0.0, 10.0, fmi2True), fmi2Error);
+  EXPECT_TRUE(logged("fmi2DoStep: CVODE: CVode failed with CV_TOO_MUCH_WORK"))
+      << (g_log.empty() ? "" : g_log.back());
+  f->api.fmi2FreeInstance(c);
 }
 
 TEST(FmiApi, ResetReturnsToStartValues) {
