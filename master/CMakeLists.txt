@@ -4,6 +4,9 @@ target_include_directories(lifeline_fmu_import PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(lifeline_fmu_import PUBLIC lifeline_fmi2 PRIVATE pugixml::pugixml PkgConfig::LIBZIP
                       ${CMAKE_DL_LIBS} lifeline_warnings)
 
+# Distributed runs: node processes over Cyclone DDS.
+add_subdirectory(dds)
+
 # Scenario files.
 add_library(lifeline_scenario STATIC scenario.cpp)
 target_include_directories(lifeline_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -13,6 +16,6 @@ target_link_libraries(lifeline_scenario PRIVATE yaml-cpp lifeline_warnings)
 add_library(lifeline_master STATIC wiring.cpp co_simulation.cpp drill_report.cpp comparison.cpp)
 target_include_directories(lifeline_master PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lifeline_master PUBLIC lifeline_fmu_import lifeline_scenario
-                      PRIVATE lifeline_warnings)
+                      PRIVATE lifeline_dds lifeline_warnings)
 
 add_subdirectory(cli)

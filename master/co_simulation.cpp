@@ -9,6 +9,8 @@
 #include <map>
 #include <thread>
 
+#include "cluster.h"
+
 namespace lifeline::master {
 
 namespace {
@@ -156,7 +158,84 @@ void CoSimulation::record(ResultWriter& results, std::int64_t t_ns) {
   results.write_row(t_ns, row_.data(), row_.size());
 }
 
+void CoSimulation::distribute(dds::Cluster& cluster) {
+  cluster_ = &cluster;
+  for (size_t c = 0; c < plan_.components.size(); ++c) {
+    const ComponentPlan& p = plan_.components[c];
+    const Exchange& x = exchange_[c];
+    dds::NodeComponent nc;
+    nc.instance = p.name;
+    nc.fmu_file = std::filesystem::absolute(p.fmu_file);
+    for (const auto& par : p.parameters) nc.parameters.emplace_back(par.variable->name, par.text);
+    nc.in_real = x.in_real;
+    nc.in_int = x.in_int;
+    nc.in_bool = x.in_bool;
+    nc.out_real = x.out_real;
+    nc.out_int = x.out_int;
+    nc.out_bool = x.out_bool;
+    cluster.add_node(p.name, {std::move(nc)});
+  }
+}
+
+void CoSimulation::send(int c, int op, std::int64_t k, std::int64_t t_ns, std::int64_t h_ns) {
+  const Exchange& x = exchange_[c];
+  double* reals = cluster_->real_inputs(c).data();
+  int* ints = cluster_->integer_inputs(c).data();
+  for (size_t i = 0; i < x.in_real.size(); ++i) reals[i] = *x.in_real_src[i];
+  for (size_t i = 0; i < x.in_int.size(); ++i) ints[i] = *x.in_int_src[i];
+  for (size_t i = 0; i < x.in_bool.size(); ++i) ints[x.in_int.size() + i] = *x.in_bool_src[i];
+  cluster_->send(c, static_cast<dds::Op>(op), k, t_ns, h_ns);
+}
+
+fmi2Status CoSimulation::receive(int c) {
+  const dds::NodeReply& r = cluster_->reply(c);
+  if (r.status == dds::status_failed) throw std::runtime_error(r.message);
+  const auto st = static_cast<fmi2Status>(r.status);
+  if (st == fmi2Discard) return st;
+  const Exchange& x = exchange_[c];
+  std::copy(r.reals.begin(), r.reals.end(),
+            reals_.begin() + static_cast<std::ptrdiff_t>(x.real_begin));
+  std::copy(r.integers.begin(), r.integers.end(),
+            integers_.begin() + static_cast<std::ptrdiff_t>(x.int_begin));
+  return st;
+}
+
+void CoSimulation::initialize_distributed() {
+  const double t0 = seconds(scenario_.time.start_ns);
+  const double t1 = seconds(scenario_.time.stop_ns);
+  const std::int64_t start = scenario_.time.start_ns;
+  const int op_exchange = static_cast<int>(dds::Op::exchange);
+  // The same sequence as in process (below), one node round trip per call there.
+  cluster_->setup(t0, t1, 20.0);  // instantiate ... enter initialisation, outputs back
+  const int n = static_cast<int>(plan_.components.size());
+  auto named = [&](int c, auto&& f) {
+    try {
+      f();
+    } catch (const std::exception& e) {
+      throw std::runtime_error("component '" + plan_.components[c].name + "': " + e.what());
+    }
+  };
+  for (int c = 0; c < n; ++c) named(c, [&] { receive(c); });
+  auto propagate = [&] {
+    for (int c : plan_.order) {
+      send(c, op_exchange, -1, start, 0);
+      cluster_->wait();
+      named(c, [&] { receive(c); });
+    }
+  };
+  propagate();
+  for (int c = 0; c < n; ++c) send(c, static_cast<int>(dds::Op::exit_init), -1, start, 0);
+  cluster_->wait();
+  for (int c = 0; c < n; ++c)
+    named(c, [&] {
+      if (cluster_->reply(c).status == dds::status_failed)
+        throw std::runtime_error(cluster_->reply(c).message);
+    });
+  propagate();
+}
+
 void CoSimulation::initialize() {
+  if (cluster_) return initialize_distributed();
   const double t0 = seconds(scenario_.time.start_ns);
   const double t1 = seconds(scenario_.time.stop_ns);
   for (const auto& c : plan_.components) {
@@ -196,7 +275,7 @@ RunSummary CoSimulation::run(ResultWriter& results, const RunOptions& options,
   const std::int64_t steps = (scenario_.time.stop_ns - start) / step;
   summary.steps_planned = steps;
   summary.realtime = options.realtime;
-  const int n = static_cast<int>(instances_.size());
+  const int n = static_cast<int>(plan_.components.size());
   for (const auto& c : plan_.components) summary.components.push_back({c.name, 0, 0, 0});
 
   // Macro-step wall times for the percentiles; thinned on very long runs.
@@ -208,6 +287,7 @@ RunSummary CoSimulation::run(ResultWriter& results, const RunOptions& options,
   std::vector<int> natural(n);
   for (int c = 0; c < n; ++c) natural[c] = c;
   const bool jacobi = scenario_.algorithm == Algorithm::jacobi;
+  const int op_step = static_cast<int>(dds::Op::step);
   const std::vector<int>& sequence = jacobi ? natural : order;
 
   record(results, start);
@@ -222,67 +302,108 @@ RunSummary CoSimulation::run(ResultWriter& results, const RunOptions& options,
       const double step_wall0 = now_s();
       const std::int64_t t_ns = start + k * step;
       auto steps_now = [&](int c) { return k % plan_.components[c].rate == 0; };
-      auto advance = [&](int c) {
-        current = c;
-        const std::int64_t span = std::min<std::int64_t>(plan_.components[c].rate, steps - k);
-        const double w0 = now_s();
-        const fmi2Status st = instances_[c]->do_step(seconds(t_ns), seconds(span * step));
-        const double dt = now_s() - w0;
+      auto span_ns = [&](int c) {
+        return std::min<std::int64_t>(plan_.components[c].rate, steps - k) * step;
+      };
+      auto account = [&](int c, double dt) {
         auto& timing = summary.components[c];
         ++timing.steps;
         timing.total_s += dt;
         timing.max_s = std::max(timing.max_s, dt);
+      };
+      auto advance = [&](int c) {
+        current = c;
+        const double w0 = now_s();
+        const fmi2Status st = instances_[c]->do_step(seconds(t_ns), seconds(span_ns(c)));
+        account(c, now_s() - w0);
         return st;
       };
       fmi2Status worst = fmi2OK;
       int discarded = -1;
       if (jacobi) {
         // Everyone steps on the outputs of the last communication point: set all, step all
-        // (independent, so they may run in parallel), then read all.
+        // (independent, so they may run in parallel), then read all. Nodes get their
+        // commands first and step in parallel with the local components.
         for (int c : sequence) {
           if (!steps_now(c)) continue;
           current = c;
-          set_inputs(c);
+          if (remote(c))
+            send(c, op_step, k, t_ns, span_ns(c));
+          else
+            set_inputs(c);
         }
+        const double sent = now_s();
         for (int c : sequence)
-          if (steps_now(c)) {
+          if (steps_now(c) && !remote(c)) {
             const fmi2Status st = advance(c);
             if (st == fmi2Discard && discarded < 0) discarded = c;
             worst = std::max(worst, st);
           }
+        if (cluster_) {
+          current = -1;  // a lost node names itself
+          cluster_->wait();
+          const double dt = now_s() - sent;
+          for (int c : sequence)
+            if (steps_now(c) && remote(c)) account(c, dt);
+        }
         for (int c : sequence) {
           if (!steps_now(c)) continue;
           current = c;
-          get_outputs(c);
+          if (remote(c)) {
+            const fmi2Status st = receive(c);
+            if (st == fmi2Discard && discarded < 0) discarded = c;
+            worst = std::max(worst, st);
+          } else {
+            get_outputs(c);
+          }
         }
       } else {
         for (int c : sequence) {
           if (!steps_now(c)) continue;
           current = c;
-          set_inputs(c);
-          const fmi2Status st = advance(c);
+          fmi2Status st;
+          if (remote(c)) {
+            // The node's round trip at its place in the order.
+            const double w0 = now_s();
+            send(c, op_step, k, t_ns, span_ns(c));
+            cluster_->wait();
+            account(c, now_s() - w0);
+            st = receive(c);  // its outputs, unless it discarded the step
+          } else {
+            set_inputs(c);
+            st = advance(c);
+          }
           if (st == fmi2Discard) {
             discarded = c;
             worst = st;
             break;
           }
-          get_outputs(c);
+          if (!remote(c)) get_outputs(c);
         }
       }
       if (discarded >= 0) {
-        FmuInstance& inst = *instances_[discarded];
-        const auto terminated = inst.terminated_status();
-        const auto last = inst.last_successful_time();
+        std::optional<bool> terminated;
+        std::optional<double> last;
+        if (remote(discarded)) {
+          const dds::NodeReply& r = cluster_->reply(discarded);
+          terminated = r.terminated;
+          if (r.has_last_time) last = r.last_successful_time;
+        } else {
+          FmuInstance& inst = *instances_[discarded];
+          terminated = inst.terminated_status();
+          last = inst.last_successful_time();
+        }
+        const std::string& name = plan_.components[discarded].name;
         char buf[256];
         std::snprintf(buf, sizeof buf, " at step %lld (t = %s s)", static_cast<long long>(k),
                       format_time_ns(t_ns).c_str());
         if (terminated.value_or(false)) {
           summary.ended_by_component = true;
-          summary.failure = "component '" + inst.name() + "' ended the simulation" + buf +
+          summary.failure = "component '" + name + "' ended the simulation" + buf +
                             (last ? " (last successful time " + std::to_string(*last) + " s)" : "");
         } else {
           summary.failed = true;
-          summary.failure = "component '" + inst.name() + "' returned fmi2Discard" + buf +
+          summary.failure = "component '" + name + "' returned fmi2Discard" + buf +
                             ": the fixed-step master does not retry a step";
         }
         break;
@@ -313,8 +434,9 @@ RunSummary CoSimulation::run(ResultWriter& results, const RunOptions& options,
   } catch (const std::exception& e) {
     summary.failed = true;
     const std::int64_t t_ns = start + k * step;
-    summary.failure = "component '" + (current >= 0 ? plan_.components[current].name : "?") +
-                      "' failed at step " + std::to_string(k) + " (t = " + format_time_ns(t_ns) +
+    summary.failure = (current >= 0 ? "component '" + plan_.components[current].name + "' failed"
+                                    : std::string("the run failed")) +
+                      " at step " + std::to_string(k) + " (t = " + format_time_ns(t_ns) +
                       " s): " + e.what();
   }
   if (options.progress) std::fprintf(stderr, "\r%78s\r", "");

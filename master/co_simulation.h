@@ -15,6 +15,10 @@
 #include "result_writer.h"
 #include "wiring.h"
 
+namespace lifeline::dds {
+class Cluster;
+}
+
 namespace lifeline::master {
 
 // Read access to the current value of any variable in the exchange (no lookup per step).
@@ -56,6 +60,12 @@ class CoSimulation {
   CoSimulation(const Scenario& scenario, Plan& plan, FmuLogSink sink);
   ~CoSimulation();
 
+  // Places every component on a node of its own in `cluster` (named after the component)
+  // instead of in this process. Call before initialize(); the cluster must outlive the run.
+  // The algorithm is the same: one round trip per node where an in-process run calls the
+  // component, so results are the same bit for bit.
+  void distribute(dds::Cluster& cluster);
+
   // Instantiate, set parameters, initialise (throws FmiError / ScenarioError naming the
   // component and the parameter).
   void initialize();
@@ -71,6 +81,13 @@ class CoSimulation {
   void set_inputs(int c);
   void get_outputs(int c);
   void record(ResultWriter& results, std::int64_t t_ns);
+  void initialize_distributed();
+  bool remote(int /*c*/) const { return cluster_ != nullptr; }  // all, or none, for now
+  // Copies c's inputs into its node's command and writes it.
+  void send(int c, int op, std::int64_t k, std::int64_t t_ns, std::int64_t h_ns);
+  // After the node answered: throws if it failed, else copies its outputs (unless Discard)
+  // and returns its status.
+  fmi2Status receive(int c);
 
   const Scenario& scenario_;
   Plan& plan_;
@@ -81,6 +98,7 @@ class CoSimulation {
   std::vector<int> integers_;
   std::vector<ValueSource> recorded_;
   std::vector<double> row_;
+  dds::Cluster* cluster_ = nullptr;  // components run on nodes, node c = component c
 };
 
 }  // namespace lifeline::master

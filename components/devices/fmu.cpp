@@ -1,5 +1,6 @@
 // devices as an FMU: the operator. This version plays scripts (source = script:PATH);
 // recorded traces and the UDP bridge come with the rest of the devices component.
+#include <cstdio>
 #include <string>
 
 #include "component.h"

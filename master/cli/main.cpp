@@ -10,13 +10,14 @@ int main(int argc, char** argv) {
   CLI::App app{
       "Lifeline: FMI 2.0 co-simulation of a cosmonaut's return to the ISS with a jetpack.\n"
       "Run a drill (run), validate a scenario (check), list an FMU's variables (describe),\n"
-      "or simulate one FMU on its own (simulate)."};
+      "simulate one FMU on its own (simulate), or host components for a distributed run (node)."};
   app.require_subcommand(1);
   int exit_code = 0;
   lifeline::cli::add_run_command(app, exit_code);
   lifeline::cli::add_check_command(app, exit_code);
   lifeline::cli::add_describe_command(app, exit_code);
   lifeline::cli::add_simulate_command(app, exit_code);
+  lifeline::cli::add_node_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -10,10 +10,12 @@
 #include <fstream>
 #include <iostream>
 
+#include "cluster.h"
 #include "co_simulation.h"
 #include "commands.h"
 #include "comparison.h"
 #include "drill_report.h"
+#include "node_process.h"
 #include "run_setup.h"
 #include "scenario.h"
 #include "wiring.h"
@@ -42,7 +44,7 @@ void add_run_command(CLI::App& app, int& exit_code) {
       "scenario or an FMU is invalid, 3 the run was aborted by a component failure.");
   struct Options {
     std::string file, output_dir, log_level = "info";
-    bool realtime = false, no_progress = false;
+    bool realtime = false, no_progress = false, distributed = false;
     double speed = 1.0;
   };
   auto o = std::make_shared<Options>();
@@ -52,6 +54,9 @@ void add_run_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--realtime", o->realtime, "pace the run against the wall clock");
   cmd->add_option("--speed", o->speed, "with --realtime: simulated seconds per wall second")
       ->check(CLI::PositiveNumber);
+  cmd->add_flag("--distributed", o->distributed,
+                "run every component in a node process of its own (`lifeline node`), over "
+                "Cyclone DDS on the loopback interface; the results are the same bit for bit");
   cmd->add_flag("--no-progress", o->no_progress, "no progress line even on a terminal");
   cmd->add_option("--log-level", o->log_level, "trace, debug, info, warn, error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
@@ -75,6 +80,10 @@ void add_run_command(CLI::App& app, int& exit_code) {
     }
     auto log = make_run_log(dir / "run.log", o->log_level);
 
+    // Declared first so that they go last: the cluster tells the nodes to stop, then the
+    // processes are reaped.
+    std::unique_ptr<dds::NodeProcesses> nodes;
+    std::unique_ptr<dds::Cluster> cluster;
     std::optional<master::Plan> plan;
     std::unique_ptr<master::CoSimulation> sim;
     std::vector<master::ComparisonPlan> comparisons;
@@ -82,6 +91,20 @@ void add_run_command(CLI::App& app, int& exit_code) {
       plan = prepare_plan(scenario, dir / "drill.script");
       comparisons = master::plan_comparisons(scenario, *plan);
       sim = std::make_unique<master::CoSimulation>(scenario, *plan, fmu_log_sink(log));
+      if (o->distributed) {
+        // A run id of its own: the discovery tag and the domain id derive from it, so two
+        // runs at once never see each other's samples.
+        const std::uint64_t run_id = dds::new_run_id();
+        const std::string tag = dds::run_tag(run_id);
+        const int domain = dds::Participant::domain_for(run_id);
+        const std::string exe = std::filesystem::read_symlink("/proc/self/exe").string();
+        nodes = std::make_unique<dds::NodeProcesses>();
+        for (const auto& c : plan->components) nodes->spawn(exe, c.name, domain, tag);
+        cluster = std::make_unique<dds::Cluster>(run_id, domain, tag);
+        sim->distribute(*cluster);
+        log->info("distributed: {} node processes, DDS domain {}, tag {}", plan->components.size(),
+                  domain, tag);
+      }
       sim->initialize();
     } catch (const std::exception& e) {
       log->error("{}", e.what());
@@ -116,6 +139,12 @@ void add_run_command(CLI::App& app, int& exit_code) {
           score.observe(t, h);
           if (study) study->observe(t, h);
         });
+    if (cluster) {
+      std::uint64_t rejected = 0;
+      for (int i = 0; i < cluster->size(); ++i) rejected += cluster->reply(i).rejected;
+      log->info("distributed: results rejected by the master {}, commands rejected by nodes {}",
+                cluster->rejected_results(), rejected);
+    }
     if (summary.failed)
       log->error("{}", summary.failure);
     else if (summary.ended_by_component)

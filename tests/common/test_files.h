@@ -1,6 +1,9 @@
 // Small file helpers the tests share: a whole file as text, and a numeric CSV as rows.
 #pragma once
 
+#include <sys/wait.h>
+
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -36,6 +39,25 @@ inline std::vector<std::vector<double>> read_csv(const std::filesystem::path& fi
     rows.push_back(row);
   }
   return rows;
+}
+
+// The `lifeline` command of this build, run as a user runs it: exit code and everything it
+// printed (stdout and stderr together).
+struct CommandResult {
+  int code = -1;
+  std::string output;
+};
+
+inline CommandResult run_lifeline(const std::string& args) {
+  const std::string cmd = std::string(LIFELINE_BIN_DIR) + "/lifeline " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  CommandResult r;
+  if (!p) return r;
+  char buf[4096];
+  while (size_t n = std::fread(buf, 1, sizeof buf, p)) r.output.append(buf, n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
 }
 
 }  // namespace lifeline::testing

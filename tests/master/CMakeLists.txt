@@ -27,3 +27,10 @@ lifeline_add_test(comparison_test SOURCES comparison_test.cpp
 if(TARGET body_reference_fmu)
   add_dependencies(comparison_test body_reference_fmu)
 endif()
+
+# Distributed runs over Cyclone DDS: `lifeline run --distributed` against the in-process run,
+# byte for byte, lost nodes and masters, and the protocol's rejection of stale, duplicate and
+# foreign samples.
+lifeline_add_test(distributed_test SOURCES distributed_test.cpp
+                  LIBRARIES lifeline_master lifeline_dds lifeline_test_allocations
+                  DEPENDS lifeline ${LIFELINE_TEST_FMUS})

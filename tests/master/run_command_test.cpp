@@ -18,20 +18,9 @@ using lifeline::testing::slurp;
 
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string output;
-};
-
+using Result = lifeline::testing::CommandResult;
 Result lifeline(const std::string& args) {
-  const std::string cmd = std::string(LIFELINE_BIN_DIR) + "/lifeline " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  Result r;
-  char buf[4096];
-  while (size_t n = std::fread(buf, 1, sizeof buf, p)) r.output.append(buf, n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return lifeline::testing::run_lifeline(args);
 }
 
 class RunCommand : public ::testing::Test {

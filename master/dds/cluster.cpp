@@ -1,0 +1,261 @@
+#include "cluster.h"
+
+#include <algorithm>
+
+#include "lifeline.h"
+
+namespace lifeline::dds {
+
+namespace {
+
+template <class Seq, class T>
+void point(Seq& seq, std::vector<T>& v) {
+  seq._buffer = v.data();
+  seq._length = seq._maximum = static_cast<std::uint32_t>(v.size());
+  seq._release = false;
+}
+
+}  // namespace
+
+struct Cluster::Node {
+  std::string name;
+  std::vector<NodeComponent> components;
+  Writer setup_writer, command_writer;
+  std::vector<std::int64_t> step_ns;
+  std::vector<double> reals;
+  std::vector<int> integers;
+  lifeline_dds_StepCommand command{};
+  std::uint64_t seq = 0;  // of the last command sent; the setup reply is 0
+  bool pending = false;
+  dds_instance_handle_t publication = 0;  // the node's result writer, once it answered
+  NodeReply reply;
+};
+
+Cluster::Cluster(std::uint64_t run_id, dds_domainid_t domain, const std::string& tag)
+    : run_id_(run_id),
+      participant_(domain, tag),
+      qos_(history_depth),
+      setup_topic_(make_topic(participant_, &lifeline_dds_Setup_desc, setup_topic, qos_)),
+      command_topic_(make_topic(participant_, &lifeline_dds_StepCommand_desc, command_topic, qos_)),
+      result_topic_(make_topic(participant_, &lifeline_dds_StepResult_desc, result_topic, qos_)),
+      results_(make_reader(participant_, result_topic_, qos_, "")),
+      waitset_(participant_),
+      results_ready_(make_read_condition(results_)) {
+  check(dds_set_status_mask(results_.get(), DDS_LIVELINESS_CHANGED_STATUS), "dds_set_status_mask");
+  waitset_.attach(results_ready_.get(), 1);
+  waitset_.attach(results_.get(), 2);
+}
+
+Cluster::~Cluster() {
+  stop_all();
+}
+
+int Cluster::add_node(const std::string& name, std::vector<NodeComponent> components) {
+  auto n = std::make_unique<Node>();
+  n->name = name;
+  n->setup_writer = make_writer(participant_, setup_topic_, qos_, node_partition(name));
+  n->command_writer = make_writer(participant_, command_topic_, qos_, node_partition(name));
+  std::size_t in_r = 0, in_i = 0, out_r = 0, out_i = 0;
+  for (const auto& c : components) {
+    in_r += c.in_real.size();
+    in_i += c.in_int.size() + c.in_bool.size();
+    out_r += c.out_real.size();
+    out_i += c.out_int.size() + c.out_bool.size();
+  }
+  n->components = std::move(components);
+  n->step_ns.assign(n->components.size(), 0);
+  n->reals.assign(in_r, 0.0);
+  n->integers.assign(in_i, 0);
+  n->reply.reals.assign(out_r, 0.0);
+  n->reply.integers.assign(out_i, 0);
+  n->reply.message.reserve(256);
+  n->command.node_index = static_cast<std::int32_t>(nodes_.size());
+  n->command.run_id = run_id_;
+  point(n->command.step_ns, n->step_ns);
+  point(n->command.reals, n->reals);
+  point(n->command.integers, n->integers);
+  nodes_.push_back(std::move(n));
+  return static_cast<int>(nodes_.size()) - 1;
+}
+
+std::string Cluster::describe(int node) const {
+  const Node& n = *nodes_[node];
+  std::string s = "node '" + n.name + "' (component" + (n.components.size() == 1 ? "" : "s") + ": ";
+  for (std::size_t i = 0; i < n.components.size(); ++i)
+    s += (i ? ", " : "") + n.components[i].instance;
+  return s + ")";
+}
+
+void Cluster::write_setup(int i, double start_time, double stop_time) {
+  Node& n = *nodes_[i];
+  // Views into the NodeComponents, which outlive the write.
+  std::vector<lifeline_dds_ComponentSetup> comps(n.components.size());
+  std::vector<std::vector<lifeline_dds_Parameter>> params(n.components.size());
+  for (std::size_t j = 0; j < n.components.size(); ++j) {
+    NodeComponent& c = n.components[j];
+    lifeline_dds_ComponentSetup& cs = comps[j];
+    cs.instance = c.instance.data();
+    cs.fmu_path = const_cast<char*>(c.fmu_file.c_str());
+    for (auto& [name, value] : c.parameters) params[j].push_back({name.data(), value.data()});
+    point(cs.parameters, params[j]);
+    point(cs.in_real, c.in_real);
+    point(cs.in_int, c.in_int);
+    point(cs.in_bool, c.in_bool);
+    point(cs.out_real, c.out_real);
+    point(cs.out_int, c.out_int);
+    point(cs.out_bool, c.out_bool);
+  }
+  lifeline_dds_Setup s{};
+  s.run_id = run_id_;
+  s.node = n.name.data();
+  s.node_index = i;
+  s.start_time = start_time;
+  s.stop_time = stop_time;
+  point(s.components, comps);
+  check(dds_write(n.setup_writer.get(), &s), "dds_write");
+}
+
+void Cluster::setup(double start_time, double stop_time, double timeout_s) {
+  const dds_time_t deadline = dds_time() + static_cast<dds_duration_t>(timeout_s * 1e9);
+  // Volatile topics: a sample written before its reader matched is lost, so match first,
+  // both ways (our writers to the nodes' readers, the nodes' result writers to our reader).
+  for (int i = 0; i < size(); ++i) {
+    Node& n = *nodes_[i];
+    while (matched_readers(n.setup_writer) == 0 || matched_readers(n.command_writer) == 0 ||
+           matched_writers(results_) < static_cast<std::uint32_t>(i + 1)) {
+      if (dds_time() > deadline)
+        throw NodeLost(describe(i) + " did not appear within " + std::to_string(timeout_s) + " s",
+                       i);
+      dds_sleepfor(DDS_MSECS(1));
+    }
+  }
+  for (int i = 0; i < size(); ++i) {
+    write_setup(i, start_time, stop_time);
+    nodes_[i]->pending = true;
+    ++pending_;
+  }
+  // Matching is seen from each side separately: if a node's reader had not yet matched our
+  // setup writer, the setup is gone, so it is sent again (a node takes only the first).
+  for (;;) {
+    drain();
+    if (pending_ == 0) break;
+    check_liveliness();
+    if (dds_time() > deadline)
+      for (int i = 0; i < size(); ++i)
+        if (nodes_[i]->pending)
+          throw NodeLost(
+              describe(i) + " did not answer its setup within " + std::to_string(timeout_s) + " s",
+              i);
+    if (!waitset_.wait_until(std::min(deadline, dds_time() + DDS_MSECS(500))))
+      for (int i = 0; i < size(); ++i)
+        if (nodes_[i]->pending) write_setup(i, start_time, stop_time);
+  }
+  for (int i = 0; i < size(); ++i)
+    if (nodes_[i]->reply.status == status_failed)
+      throw std::runtime_error(describe(i) + ": setup failed: " + nodes_[i]->reply.message);
+}
+
+std::vector<double>& Cluster::real_inputs(int node) {
+  return nodes_[node]->reals;
+}
+
+std::vector<int>& Cluster::integer_inputs(int node) {
+  return nodes_[node]->integers;
+}
+
+void Cluster::send(int node, Op op, std::int64_t step, std::int64_t time_ns, std::int64_t step_ns) {
+  Node& n = *nodes_[node];
+  std::fill(n.step_ns.begin(), n.step_ns.end(), step_ns);
+  n.command.seq = ++n.seq;
+  n.command.step = step;
+  n.command.op = static_cast<std::int32_t>(op);
+  n.command.time_ns = time_ns;
+  check(dds_write(n.command_writer.get(), &n.command), "dds_write");
+  if (op != Op::stop && !n.pending) {
+    n.pending = true;
+    ++pending_;
+  }
+}
+
+void Cluster::wait() {
+  const dds_time_t deadline = dds_time() + round_trip_timeout_ns;
+  for (;;) {
+    drain();
+    if (pending_ == 0) return;
+    check_liveliness();
+    if (!waitset_.wait_until(deadline)) {
+      for (int i = 0; i < size(); ++i)
+        if (nodes_[i]->pending) throw NodeLost(describe(i) + " did not answer within 30 s", i);
+    }
+  }
+}
+
+void Cluster::drain() {
+  constexpr int max = 16;
+  void* samples[max] = {nullptr};
+  dds_sample_info_t info[max];
+  for (;;) {
+    const int n = check(dds_take(results_.get(), samples, info, max, max), "dds_take");
+    if (n <= 0) return;
+    for (int k = 0; k < n; ++k) {
+      if (!info[k].valid_data) continue;
+      const auto& r = *static_cast<const lifeline_dds_StepResult*>(samples[k]);
+      Node* node =
+          r.node_index >= 0 && r.node_index < size() ? nodes_[r.node_index].get() : nullptr;
+      if (!node || !node->pending ||
+          classify(r.run_id, run_id_, r.seq, node->seq) != Verdict::use) {
+        ++rejected_;
+        continue;
+      }
+      node->pending = false;
+      --pending_;
+      node->publication = info[k].publication_handle;
+      NodeReply& out = node->reply;
+      out.status = r.status;
+      out.component = r.component;
+      out.terminated = r.terminated;
+      out.has_last_time = r.has_last_time;
+      out.last_successful_time = r.last_successful_time;
+      out.rejected = r.rejected;
+      out.message.assign(r.message ? r.message : "");
+      if (r.reals._length == out.reals.size() && r.integers._length == out.integers.size()) {
+        std::copy_n(r.reals._buffer, r.reals._length, out.reals.data());
+        std::copy_n(r.integers._buffer, r.integers._length, out.integers.data());
+      } else if (out.status != status_failed) {
+        out.status = status_failed;
+        out.message.assign("malformed result: the value counts do not match the setup");
+      }
+    }
+    dds_return_loan(results_.get(), samples, n);
+  }
+}
+
+void Cluster::check_liveliness() {
+  dds_liveliness_changed_status_t st{};
+  check(dds_get_liveliness_changed_status(results_.get(), &st),
+        "dds_get_liveliness_changed_status");
+  if (st.not_alive_count == 0) return;
+  for (int i = 0; i < size(); ++i)
+    if (nodes_[i]->publication == st.last_publication_handle)
+      throw NodeLost(describe(i) + " lost liveliness (the process died or hung)", i);
+  for (int i = 0; i < size(); ++i)
+    if (nodes_[i]->pending) throw NodeLost(describe(i) + " lost liveliness", i);
+}
+
+const NodeReply& Cluster::reply(int node) const {
+  return nodes_[node]->reply;
+}
+
+void Cluster::stop_all() noexcept {
+  if (stopped_) return;
+  stopped_ = true;
+  for (int i = 0; i < size(); ++i) {
+    try {
+      send(i, Op::stop, -1, 0, 0);
+    } catch (const std::exception&) {
+      // The node also leaves when this participant goes away.
+    }
+  }
+}
+
+}  // namespace lifeline::dds

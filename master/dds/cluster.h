@@ -1,0 +1,96 @@
+// The master's side of the node protocol (protocol.h): one Setup per node, then commands and
+// results in preallocated samples, so a round trip allocates nothing in Lifeline's code.
+// Nodes step in parallel: send to several, then wait() for all of them.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "fmi2.h"
+#include "protocol.h"
+#include "raii.h"
+
+namespace lifeline::dds {
+
+// What a node is told about one component it hosts; value references in exchange order.
+struct NodeComponent {
+  std::string instance;
+  std::filesystem::path fmu_file;
+  std::vector<std::pair<std::string, std::string>> parameters;  // name, text
+  std::vector<fmi2ValueReference> in_real, in_int, in_bool, out_real, out_int, out_bool;
+};
+
+// A node's last answer. reals/integers are sized at add_node (integers: Integer then Boolean).
+struct NodeReply {
+  std::int32_t status = 0, component = -1;
+  bool terminated = false, has_last_time = false;
+  double last_successful_time = 0;
+  std::uint32_t rejected = 0;  // commands the node has rejected so far
+  std::string message;
+  std::vector<double> reals;
+  std::vector<int> integers;
+};
+
+// A node that stopped answering: lost liveliness (killed) or missed the deadline.
+struct NodeLost : std::runtime_error {
+  NodeLost(const std::string& what, int node_) : std::runtime_error(what), node(node_) {}
+  int node;
+};
+
+class Cluster {
+ public:
+  Cluster(std::uint64_t run_id, dds_domainid_t domain, const std::string& tag);
+  ~Cluster();  // tells every node to stop
+  Cluster(const Cluster&) = delete;
+  Cluster& operator=(const Cluster&) = delete;
+
+  int add_node(const std::string& name, std::vector<NodeComponent> components);
+  int size() const { return static_cast<int>(nodes_.size()); }
+
+  // Waits until every node has matched, sends each its Setup and waits for the replies
+  // (outputs after entering initialisation). Throws naming a node that failed or is missing.
+  void setup(double start_time, double stop_time, double timeout_s);
+
+  // The node's command inputs (Real, then Integer and Boolean), to fill before send().
+  std::vector<double>& real_inputs(int node);
+  std::vector<int>& integer_inputs(int node);
+  // Writes the node's command; every component on it steps by step_ns (Op::step).
+  void send(int node, Op op, std::int64_t step, std::int64_t time_ns, std::int64_t step_ns);
+  // Until every node sent to has answered; throws NodeLost.
+  void wait();
+  const NodeReply& reply(int node) const;
+  // "node 'body' (components: body)"
+  std::string describe(int node) const;
+
+  void stop_all() noexcept;
+  std::uint64_t rejected_results() const { return rejected_; }
+  // Where results come from: for tests that play a misbehaving node.
+  const Participant& participant() const { return participant_; }
+
+  static constexpr std::int64_t round_trip_timeout_ns = 30'000'000'000;
+
+ private:
+  struct Node;
+  void write_setup(int node, double start_time, double stop_time);
+  void drain();
+  void check_liveliness();
+
+  std::uint64_t run_id_;
+  Participant participant_;
+  Qos qos_;
+  Topic setup_topic_, command_topic_, result_topic_;
+  Reader results_;
+  WaitSet waitset_;
+  Condition results_ready_;
+  std::vector<std::unique_ptr<Node>> nodes_;
+  int pending_ = 0;
+  std::uint64_t rejected_ = 0;
+  bool stopped_ = false;
+};
+
+}  // namespace lifeline::dds

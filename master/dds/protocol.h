@@ -1,0 +1,45 @@
+// The master-node protocol over DDS. The master writes one Setup per node, then one
+// StepCommand per node per round trip, each answered by one StepResult:
+//   setup       -> instantiate, parameters, setup experiment, enter initialisation; reply
+//                  with the outputs (seq 0)
+//   exchange    -> set inputs, get outputs (the initialisation's propagation)
+//   exit_init   -> exit initialisation mode
+//   step        -> set inputs, do_step, get outputs
+//   stop        -> no reply: terminate, free and exit
+// Setup and commands go to the node's own partition, so a node never sees another's traffic;
+// results come back on one topic that the master demultiplexes by node index.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace lifeline::dds {
+
+enum class Op : std::int32_t { exchange = 1, exit_init = 2, step = 3, stop = 4 };
+
+// StepResult.status: an fmi2Status (0 OK .. 2 Discard), or this when a call threw.
+constexpr std::int32_t status_failed = 100;
+
+constexpr const char* setup_topic = "lifeline_setup";
+constexpr const char* command_topic = "lifeline_step_command";
+constexpr const char* result_topic = "lifeline_step_result";
+
+// Larger than the number of samples that can be in flight on any reader (one command per
+// node, one result per node), so KEEP_LAST never drops one.
+constexpr std::int32_t history_depth = 256;
+
+inline std::string node_partition(const std::string& node) {
+  return "lifeline.node." + node;
+}
+
+// Why a sample is not the one expected (counted, never used).
+enum class Verdict { use, foreign_run, stale_or_duplicate, out_of_order };
+inline Verdict classify(std::uint64_t run_id, std::uint64_t expected_run, std::uint64_t seq,
+                        std::uint64_t expected_seq) {
+  if (run_id != expected_run) return Verdict::foreign_run;
+  if (seq < expected_seq) return Verdict::stale_or_duplicate;
+  if (seq > expected_seq) return Verdict::out_of_order;
+  return Verdict::use;
+}
+
+}  // namespace lifeline::dds

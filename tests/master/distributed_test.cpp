@@ -1,0 +1,389 @@
+// Distributed runs over Cyclone DDS (loopback): `lifeline run --distributed` gives the same
+// results.csv, byte for byte, as the in-process run (Gauss-Seidel, Jacobi, failures and
+// discards); a killed node is named within 1 s and the completed steps are kept; nodes leave
+// when the master dies; the master's macro-step allocates nothing; and a node and the master
+// both count and ignore stale, duplicate, foreign and out-of-order samples.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <ctime>
+#include <iomanip>
+#include <regex>
+#include <sstream>
+#include <thread>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "allocation_counter.h"
+#include "cluster.h"
+#include "co_simulation.h"
+#include "drill_report.h"
+#include "lifeline.h"
+#include "node_process.h"
+#include "scenario.h"
+#include "test_files.h"
+#include "wiring.h"
+
+namespace fs = std::filesystem;
+using lifeline::testing::slurp;
+namespace dds = lifeline::dds;
+
+namespace {
+
+using Result = lifeline::testing::CommandResult;
+Result lifeline(const std::string& args) {
+  return lifeline::testing::run_lifeline(args);
+}
+
+class Distributed : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("lifeline-distributed-" + std::to_string(::getpid()) + "-" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // Runs `scenario` in process and distributed; both results.csv files.
+  std::pair<std::string, std::string> both_ways(const fs::path& scenario) {
+    const auto a =
+        lifeline("run " + scenario.string() + " --no-progress -o " + (dir_ / "a").string());
+    EXPECT_EQ(a.code, 0) << a.output;
+    const auto b = lifeline("run " + scenario.string() + " --no-progress --distributed -o " +
+                            (dir_ / "b").string());
+    EXPECT_EQ(b.code, 0) << b.output;
+    EXPECT_NE(b.output.find("distributed: 3 node processes"), std::string::npos) << b.output;
+    return {slurp(dir_ / "a" / "results.csv"), slurp(dir_ / "b" / "results.csv")};
+  }
+
+  fs::path dir_;
+  const fs::path drill_ = fs::path(LIFELINE_SOURCE_DIR) / "scenarios" / "tumble_arrest.yaml";
+};
+
+TEST_F(Distributed, GaussSeidelResultsAreByteIdenticalToInProcess) {
+  const auto [in_process, distributed] = both_ways(drill_);
+  ASSERT_GT(in_process.size(), 100000u);
+  EXPECT_TRUE(in_process == distributed) << "results.csv differs";
+}
+
+TEST_F(Distributed, JacobiResultsAreByteIdenticalToInProcess) {
+  std::string text = slurp(drill_);
+  const std::string gs = "algorithm: gauss_seidel";
+  ASSERT_NE(text.find(gs), std::string::npos);
+  text.replace(text.find(gs), gs.size(), "algorithm: jacobi");
+  const fs::path scenario = dir_ / "jacobi.yaml";
+  std::ofstream(scenario) << text;
+  const auto [in_process, distributed] = both_ways(scenario);
+  ASSERT_GT(in_process.size(), 100000u);
+  EXPECT_TRUE(in_process == distributed) << "results.csv differs";
+}
+
+// A component that fails, discards a step, or ends the run: the same exit code, the same
+// message (naming the component, the step and the time) and the same results either way.
+TEST_F(Distributed, FailuresAndDiscardsAreReportedAsInProcess) {
+  const std::string head =
+      "time: {stop: 2, step: 0.1}\ncomponents:\n  decay: {fmu: exp_decay, parameters: {k: 1, "
+      "x0: 1}}\n";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"broken", "  broken: {fmu: error_at, parameters: {t_error: 0.5}}\n"},
+      {"discards", "  odd: {fmu: discard_at, parameters: {t_discard: 0.7}}\n"},
+      {"ends", "  odd: {fmu: discard_at, parameters: {t_discard: 0.7, terminate: true}}\n"}};
+  for (const auto& [name, component] : cases) {
+    const fs::path file = dir_ / (name + ".yaml");
+    std::ofstream(file) << "scenario: " << name << "\n" << head << component;
+    const auto a = lifeline("run " + file.string() + " --no-progress -o " + (dir_ / name).string());
+    const auto b = lifeline("run " + file.string() + " --no-progress --distributed -o " +
+                            (dir_ / (name + "-d")).string());
+    EXPECT_EQ(a.code, b.code) << a.output << b.output;
+    auto failure = [](const std::string& out) {
+      const auto at = out.find("\n  component '");
+      return at == std::string::npos ? std::string("(none)")
+                                     : out.substr(at, out.find('\n', at + 1) - at);
+    };
+    EXPECT_NE(failure(a.output), "(none)") << a.output;
+    EXPECT_EQ(failure(a.output), failure(b.output)) << name;
+    EXPECT_EQ(slurp(dir_ / name / "results.csv"), slurp(dir_ / (name + "-d") / "results.csv"))
+        << name;
+  }
+}
+
+// The pids of `parent`'s children whose command line contains `needle`.
+std::vector<pid_t> children(pid_t parent, const std::string& needle) {
+  std::vector<pid_t> out;
+  std::ifstream in("/proc/" + std::to_string(parent) + "/task/" + std::to_string(parent) +
+                   "/children");
+  pid_t child = 0;
+  while (in >> child) {
+    std::string cmdline = slurp("/proc/" + std::to_string(child) + "/cmdline");
+    for (char& c : cmdline)
+      if (c == '\0') c = ' ';
+    if (cmdline.find(needle) != std::string::npos) out.push_back(child);
+  }
+  return out;
+}
+
+std::size_t lines(const fs::path& file) {
+  std::ifstream in(file);
+  std::size_t n = 0;
+  std::string line;
+  while (std::getline(in, line)) ++n;
+  return n;
+}
+
+// `lifeline ARGS...` in the background, its output to `log`.
+pid_t start(std::vector<std::string> args, const fs::path& log) {
+  args.insert(args.begin(), std::string(LIFELINE_BIN_DIR) + "/lifeline");
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(fd, STDOUT_FILENO);
+    ::dup2(fd, STDERR_FILENO);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+// Running (not gone and not a zombie waiting for a reaper).
+bool running(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string stat;
+  if (!std::getline(in, stat)) return false;
+  const auto close = stat.rfind(')');
+  return close != std::string::npos && close + 2 < stat.size() && stat[close + 2] != 'Z';
+}
+
+// A node killed mid-run: the master notices by liveliness (500 ms lease), names the node,
+// its component, the step and the time, exits 3, and results.csv keeps every completed step.
+TEST_F(Distributed, AKilledNodeIsNamedAndTheCompletedStepsAreKept) {
+  const fs::path out = dir_ / "out", log = dir_ / "run.txt";
+  // Paced at 10x real time so that the run is still going when the node is killed.
+  const pid_t run = start({"run", drill_.string(), "--no-progress", "--realtime", "--speed", "10",
+                           "--distributed", "-o", out.string()},
+                          log);
+  ASSERT_GT(run, 0);
+  using clock = std::chrono::steady_clock;
+  const auto give_up = clock::now() + std::chrono::seconds(20);
+  std::vector<pid_t> body;
+  while ((body.empty() || lines(out / "results.csv") < 300) && clock::now() < give_up) {
+    body = children(run, "--name body");
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_EQ(body.size(), 1u) << slurp(log);
+  const std::vector<pid_t> all_nodes = children(run, " node ");
+  ASSERT_EQ(all_nodes.size(), 3u);
+  const auto killed_wall = std::chrono::system_clock::now();
+  ASSERT_EQ(::kill(body[0], SIGKILL), 0);
+  const auto killed = clock::now();
+  int status = 0;
+  ASSERT_EQ(::waitpid(run, &status, 0), run);
+  const double took = std::chrono::duration<double>(clock::now() - killed).count();
+  const std::string text = slurp(log);
+  ASSERT_TRUE(WIFEXITED(status)) << text;
+  EXPECT_EQ(WEXITSTATUS(status), 3) << text;
+  // Noticed within 1 s (the lease is 500 ms): the error's log time against the kill's.
+  std::smatch when;
+  ASSERT_TRUE(std::regex_search(
+      text, when,
+      std::regex(R"(\[(\d{4}-\d\d-\d\d \d\d:\d\d:\d\d)\.(\d{3})\] \[lifeline\] \[error\])")))
+      << text;
+  std::tm tm{};
+  std::istringstream(when[1].str()) >> std::get_time(&tm, "%Y-%m-%d %H:%M:%S");
+  tm.tm_isdst = -1;
+  const auto logged = std::chrono::system_clock::from_time_t(std::mktime(&tm)) +
+                      std::chrono::milliseconds(std::stoi(when[2].str()));
+  const double noticed = std::chrono::duration<double>(logged - killed_wall).count();
+  EXPECT_LT(noticed, 1.0) << text;
+  EXPECT_GT(noticed, -0.01) << text;
+  // The rest is the report and the other nodes' exit.
+  EXPECT_LT(took, 3.0) << text;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(
+      text, m,
+      std::regex(R"(component 'body' failed at step (\d+) \(t = ([0-9.]+) s\): node 'body' )"
+                 R"(\(component: body\) lost liveliness)")))
+      << text;
+  const long step = std::stol(m[1]);
+  EXPECT_GT(step, 200);
+  EXPECT_DOUBLE_EQ(std::stod(m[2]), 0.01 * static_cast<double>(step));
+  // The header, the row at t = 0 and one row per completed step.
+  EXPECT_EQ(lines(out / "results.csv"), static_cast<std::size_t>(step) + 2);
+  // Every node process is gone (reaped by the master).
+  for (pid_t p : all_nodes) EXPECT_NE(::kill(p, 0), 0) << p;
+}
+
+// The master killed mid-run: its nodes notice (liveliness) and leave on their own.
+TEST_F(Distributed, NodesLeaveWhenTheMasterIsKilled) {
+  const fs::path out = dir_ / "out", log = dir_ / "run.txt";
+  const pid_t run = start({"run", drill_.string(), "--no-progress", "--realtime", "--speed", "10",
+                           "--distributed", "-o", out.string()},
+                          log);
+  ASSERT_GT(run, 0);
+  using clock = std::chrono::steady_clock;
+  const auto give_up = clock::now() + std::chrono::seconds(20);
+  std::vector<pid_t> nodes;
+  while ((nodes.size() < 3 || lines(out / "results.csv") < 300) && clock::now() < give_up) {
+    nodes = children(run, " node ");
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_EQ(nodes.size(), 3u) << slurp(log);
+  ASSERT_EQ(::kill(run, SIGKILL), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(run, &status, 0), run);
+  const auto killed = clock::now();
+  for (pid_t p : nodes)
+    while (running(p) && clock::now() - killed < std::chrono::seconds(5))
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  const double took = std::chrono::duration<double>(clock::now() - killed).count();
+  for (pid_t p : nodes) EXPECT_FALSE(running(p)) << p;
+  EXPECT_LT(took, 3.0);
+  EXPECT_NE(slurp(log).find("the master is gone"), std::string::npos) << slurp(log);
+}
+
+// The master's side of a distributed macro-step allocates nothing in Lifeline's code (the
+// counter sees operator new; Cyclone DDS allocates with malloc, which it does not count):
+// the allocations of run() do not grow with the number of steps.
+TEST_F(Distributed, MacroStepsAllocateNothingOnTheMasterSide) {
+  namespace m = lifeline::master;
+  auto allocations_for = [&](const std::string& stop) {
+    std::string text = slurp(drill_);
+    text.replace(text.find("stop: 150"), 9, "stop: " + stop);
+    const fs::path file = dir_ / ("a" + stop + ".yaml");
+    std::ofstream(file) << text;
+    m::Scenario s = m::load_scenario(file);
+    m::Plan p = m::plan_scenario(s, LIFELINE_FMU_DIR);
+    m::attach_drill(p, s, dir_ / "drill.script");
+    const std::uint64_t run = dds::new_run_id();
+    const int domain = dds::Participant::domain_for(run);
+    dds::NodeProcesses nodes;
+    for (const auto& c : p.components)
+      nodes.spawn(std::string(LIFELINE_BIN_DIR) + "/lifeline", c.name, domain, dds::run_tag(run));
+    dds::Cluster cluster(run, domain, dds::run_tag(run));
+    m::CoSimulation sim(s, p, [](const m::FmuLogMessage&) {});
+    sim.distribute(cluster);
+    sim.initialize();
+    m::DrillScore score(s, p, sim);
+    m::ResultWriter results(dir_ / "results.csv", sim.column_names());
+    const m::StepObserver observe = [&](std::int64_t t, std::int64_t h) { score.observe(t, h); };
+    const long before = lifeline::testing::allocation_count();
+    const m::RunSummary summary = sim.run(results, {}, observe);
+    EXPECT_FALSE(summary.failed) << summary.failure;
+    EXPECT_EQ(summary.steps_done, summary.steps_planned);
+    return lifeline::testing::allocation_count() - before;
+  };
+  const long short_run = allocations_for("2"), long_run = allocations_for("10");
+  EXPECT_EQ(long_run, short_run) << "allocations grow with the number of macro-steps";
+}
+
+// A node that never hears from a master gives up (it never hangs).
+TEST(DistributedNode, GivesUpWithoutAMaster) {
+  const auto r = lifeline("node --name lonely --domain 7 --tag nobody-" +
+                          std::to_string(::getpid()) + " --setup-timeout 0.3");
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("node lonely: no setup from a master within 0.3 s"), std::string::npos)
+      << r.output;
+}
+
+// The test plays the master through dds::Cluster, and an intruder beside it with raw
+// writers in the same participant.
+TEST(DistributedProtocol, StaleDuplicateForeignAndOutOfOrderSamplesAreCountedNotUsed) {
+  const std::uint64_t run = dds::new_run_id();
+  const int domain = dds::Participant::domain_for(run);
+  const std::string tag = dds::run_tag(run);
+  dds::NodeProcesses nodes;
+  nodes.spawn(std::string(LIFELINE_BIN_DIR) + "/lifeline", "n1", domain, tag);
+  dds::Cluster cluster(run, domain, tag);
+  dds::NodeComponent ft;
+  ft.instance = "ft";
+  ft.fmu_file = fs::path(LIFELINE_FMU_DIR) / "feedthrough.fmu";
+  ft.in_real = {0};
+  ft.in_int = {1};
+  ft.in_bool = {2};
+  ft.out_real = {4};
+  ft.out_int = {5};
+  ft.out_bool = {6};
+  ASSERT_EQ(cluster.add_node("n1", {ft}), 0);
+  cluster.setup(0.0, 1.0, 20.0);                  // reply seq 0
+  cluster.send(0, dds::Op::exit_init, -1, 0, 0);  // seq 1
+  cluster.wait();
+  auto step = [&](double u, int i, int b, std::int64_t k) {
+    cluster.real_inputs(0)[0] = u;
+    cluster.integer_inputs(0) = {i, b};
+    cluster.send(0, dds::Op::step, k, k * 10'000'000, 10'000'000);
+    cluster.wait();
+    const auto& r = cluster.reply(0);
+    ASSERT_EQ(r.status, 0) << r.message;
+    EXPECT_EQ(r.reals[0], u);
+    EXPECT_EQ(r.integers[0], i);
+    EXPECT_EQ(r.integers[1], b);
+  };
+  step(1.5, 7, 1, 0);  // seq 2
+  EXPECT_EQ(cluster.reply(0).rejected, 0u);
+
+  // Commands the node must not use: a duplicate of seq 2, a stale seq 1, seq 3 of another
+  // run, seq 5 before 4. Each would set the input to 99.
+  const dds::Qos qos(dds::history_depth);
+  const auto topic = dds::make_topic(cluster.participant(), &lifeline_dds_StepCommand_desc,
+                                     dds::command_topic, qos);
+  const auto intruder =
+      dds::make_writer(cluster.participant(), topic, qos, dds::node_partition("n1"));
+  while (dds::matched_readers(intruder) == 0) dds_sleepfor(DDS_MSECS(1));
+  std::vector<double> bad_reals = {99.0};
+  std::vector<int> bad_ints = {99, 0};
+  std::vector<std::int64_t> bad_steps = {10'000'000};
+  auto inject = [&](std::uint64_t run_id, std::uint64_t seq) {
+    lifeline_dds_StepCommand c{};
+    c.run_id = run_id;
+    c.node_index = 0;
+    c.seq = seq;
+    c.step = 1;
+    c.op = static_cast<std::int32_t>(dds::Op::step);
+    c.step_ns = {1, 1, bad_steps.data(), false};
+    c.reals = {1, 1, bad_reals.data(), false};
+    c.integers = {2, 2, bad_ints.data(), false};
+    ASSERT_EQ(dds_write(intruder.get(), &c), 0);
+  };
+  inject(run, 2);
+  inject(run, 1);
+  inject(run + 1, 3);
+  inject(run, 5);
+  ASSERT_EQ(dds_wait_for_acks(intruder.get(), DDS_SECS(5)), 0);
+  step(2.5, 8, 0, 1);  // seq 3: used, and the node has rejected the four
+  EXPECT_EQ(cluster.reply(0).rejected, 4u);
+
+  // Results the master must not use: a stale answer (seq 1) and one from another run.
+  const auto rtopic =
+      dds::make_topic(cluster.participant(), &lifeline_dds_StepResult_desc, dds::result_topic, qos);
+  const auto fake = dds::make_writer(cluster.participant(), rtopic, qos, "");
+  while (dds::matched_readers(fake) < 1) dds_sleepfor(DDS_MSECS(1));
+  auto forge = [&](std::uint64_t run_id, std::uint64_t seq) {
+    lifeline_dds_StepResult r{};
+    r.run_id = run_id;
+    r.node_index = 0;
+    r.seq = seq;
+    r.node = const_cast<char*>("n1");
+    r.message = const_cast<char*>("");
+    r.reals = {1, 1, bad_reals.data(), false};
+    r.integers = {2, 2, bad_ints.data(), false};
+    ASSERT_EQ(dds_write(fake.get(), &r), 0);
+  };
+  forge(run, 1);
+  forge(run + 1, 4);
+  ASSERT_EQ(dds_wait_for_acks(fake.get(), DDS_SECS(5)), 0);
+  step(3.5, 9, 1, 2);  // seq 4, answered by the node, not by the forgeries
+  EXPECT_EQ(cluster.rejected_results(), 2u);
+  EXPECT_EQ(cluster.reply(0).rejected, 4u);
+}
+
+}  // namespace
