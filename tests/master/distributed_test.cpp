@@ -12,7 +12,6 @@
 #include <chrono>
 #include <ctime>
 #include <iomanip>
-#include <regex>
 #include <sstream>
 #include <thread>
 
@@ -193,30 +192,36 @@ TEST_F(Distributed, AKilledNodeIsNamedAndTheCompletedStepsAreKept) {
   ASSERT_TRUE(WIFEXITED(status)) << text;
   EXPECT_EQ(WEXITSTATUS(status), 3) << text;
   // Noticed within 1 s (the lease is 500 ms): the error's log time against the kill's.
-  std::smatch when;
-  ASSERT_TRUE(std::regex_search(
-      text, when,
-      std::regex(R"(\[(\d{4}-\d\d-\d\d \d\d:\d\d:\d\d)\.(\d{3})\] \[lifeline\] \[error\])")))
-      << text;
+  // The first error line's time stamp, "[YYYY-mm-dd HH:MM:SS.mmm] [lifeline] [error]" (parsed
+  // by hand: GCC 12's std::regex trips -Wmaybe-uninitialized in the sanitizer build).
+  const std::size_t error_at = text.find("] [lifeline] [error]");
+  ASSERT_NE(error_at, std::string::npos) << text;
+  const std::size_t stamp_at = text.rfind('[', error_at);
+  ASSERT_NE(stamp_at, std::string::npos) << text;
+  const std::string stamp = text.substr(stamp_at + 1, error_at - stamp_at - 1);
+  ASSERT_EQ(stamp.size(), 23u) << stamp;
   std::tm tm{};
-  std::istringstream(when[1].str()) >> std::get_time(&tm, "%Y-%m-%d %H:%M:%S");
+  std::istringstream(stamp.substr(0, 19)) >> std::get_time(&tm, "%Y-%m-%d %H:%M:%S");
   tm.tm_isdst = -1;
   const auto logged = std::chrono::system_clock::from_time_t(std::mktime(&tm)) +
-                      std::chrono::milliseconds(std::stoi(when[2].str()));
+                      std::chrono::milliseconds(std::stoi(stamp.substr(20, 3)));
   const double noticed = std::chrono::duration<double>(logged - killed_wall).count();
   EXPECT_LT(noticed, 1.0) << text;
   EXPECT_GT(noticed, -0.01) << text;
   // The rest is the report and the other nodes' exit.
   EXPECT_LT(took, 3.0) << text;
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(
-      text, m,
-      std::regex(R"(component 'body' failed at step (\d+) \(t = ([0-9.]+) s\): node 'body' )"
-                 R"(\(component: body\) lost liveliness)")))
-      << text;
-  const long step = std::stol(m[1]);
+  const std::string failed = "component 'body' failed at step ";
+  const std::size_t at = text.find(failed);
+  ASSERT_NE(at, std::string::npos) << text;
+  std::size_t used = 0;
+  const long step = std::stol(text.substr(at + failed.size()), &used);
+  const std::string rest = text.substr(at + failed.size() + used);
+  ASSERT_EQ(rest.rfind(" (t = ", 0), 0u) << rest;
+  const double t = std::stod(rest.substr(6));
+  EXPECT_NE(rest.find(" s): node 'body' (component: body) lost liveliness"), std::string::npos)
+      << rest;
   EXPECT_GT(step, 200);
-  EXPECT_DOUBLE_EQ(std::stod(m[2]), 0.01 * static_cast<double>(step));
+  EXPECT_DOUBLE_EQ(t, 0.01 * static_cast<double>(step));
   // The header, the row at t = 0 and one row per completed step.
   EXPECT_EQ(lines(out / "results.csv"), static_cast<std::size_t>(step) + 2);
   // Every node process is gone (reaped by the master).
