@@ -11,3 +11,11 @@ add_dependencies(macro_step_bench body_dynamics_fmu panel_logic_fmu devices_fmu)
 add_executable(body_reference_bench body_reference_bench.cpp)
 target_link_libraries(body_reference_bench PRIVATE benchmark::benchmark body_reference_model
                       body_dynamics_model panel_logic_model lifeline_warnings)
+
+# A distributed macro-step (1 to 5 nodes) against a bare DDS round trip (ddsperf ping-pong) on
+# the same loopback configuration. A plain program (its own percentiles), not in ctest.
+add_executable(dds_round_trip_bench dds_round_trip_bench.cpp)
+target_link_libraries(dds_round_trip_bench PRIVATE lifeline_master lifeline_dds lifeline_warnings)
+target_compile_definitions(dds_round_trip_bench PRIVATE LIFELINE_FMU_DIR="${LIFELINE_FMU_DIR}"
+                           LIFELINE_EXE="$<TARGET_FILE:lifeline>")
+add_dependencies(dds_round_trip_bench lifeline feedthrough_fmu)

@@ -160,6 +160,7 @@ void CoSimulation::record(ResultWriter& results, std::int64_t t_ns) {
 
 void CoSimulation::distribute(dds::Cluster& cluster) {
   cluster_ = &cluster;
+  cluster.set_round_trip_timeout(scenario_.step_timeout_ns);
   for (size_t c = 0; c < plan_.components.size(); ++c) {
     const ComponentPlan& p = plan_.components[c];
     const Exchange& x = exchange_[c];
@@ -432,6 +433,9 @@ RunSummary CoSimulation::run(ResultWriter& results, const RunOptions& options,
       }
     }
   } catch (const std::exception& e) {
+    // A node lost while the master waited for several (Jacobi): node c is component c.
+    if (const auto* lost = dynamic_cast<const dds::NodeLost*>(&e); lost && current < 0)
+      current = lost->node;
     summary.failed = true;
     const std::int64_t t_ns = start + k * step;
     summary.failure = (current >= 0 ? "component '" + plan_.components[current].name + "' failed"

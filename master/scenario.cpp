@@ -8,6 +8,9 @@
 //                                           #   start optional (0); step > 0; stop > start;
 //                                           #   stop - start a whole number of steps
 //   algorithm: gauss_seidel                 # optional: gauss_seidel (default) or jacobi
+//   step_timeout: 10                        # optional, seconds > 0 (default 10): in a
+//                                           #   distributed run, a node that does not
+//                                           #   answer a round trip within it is given up
 //   components:                             # required, a non-empty mapping name -> spec,
 //     body:                                 #   kept in file order; names are letters,
 //       fmu: body_dynamics                  #   digits, _ and - (no '.')
@@ -873,8 +876,8 @@ Scenario Loader::load() {
   Value top{documents[0], "", mark_of(documents[0]), mark_of(documents[0])};
   if (top.mark.line == 0) top.mark = top.key_mark = start;
   const Fields f(*this, top,
-                 {"scenario", "description", "time", "algorithm", "components", "connections",
-                  "record", "drill", "metrics", "pass", "compare"});
+                 {"scenario", "description", "time", "algorithm", "step_timeout", "components",
+                  "connections", "record", "drill", "metrics", "pass", "compare"});
 
   const Value& name = f.require("scenario");
   s_.name = text(name, "a scenario name");
@@ -895,6 +898,15 @@ Scenario Loader::load() {
     else
       fail(algorithm->mark, algorithm->field,
            "unknown algorithm " + in_quotes(a) + " (expected gauss_seidel, jacobi)");
+  }
+
+  s_.step_timeout_mark = file_mark;
+  if (const Value* timeout = f.get("step_timeout")) {
+    s_.step_timeout_ns = seconds_ns(*timeout);
+    s_.step_timeout_mark = timeout->mark;
+    if (s_.step_timeout_ns <= 0)
+      fail(timeout->mark, timeout->field,
+           "the step timeout must be greater than 0 s, got " + timeout->node.Scalar() + " s");
   }
 
   read_components(f.require("components"));

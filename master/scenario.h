@@ -141,6 +141,11 @@ struct Scenario {
   std::filesystem::path file;
   TimeSpec time;
   Algorithm algorithm = Algorithm::gauss_seidel;
+  // Distributed runs: how long the master waits for a node's answer to one round trip (a
+  // step, or an exchange of the initialisation) before it gives the node up. In process a
+  // hung doStep cannot be interrupted, so this does not apply there.
+  std::int64_t step_timeout_ns = 10'000'000'000;
+  Mark step_timeout_mark;  // of the value; the file alone when left out
   std::vector<ComponentSpec> components;
   std::vector<Connection> connections;
   RecordSpec record;

@@ -46,6 +46,7 @@ void add_run_command(CLI::App& app, int& exit_code) {
     std::string file, output_dir, log_level = "info";
     bool realtime = false, no_progress = false, distributed = false;
     double speed = 1.0;
+    int dds_domain = -1;
   };
   auto o = std::make_shared<Options>();
   cmd->add_option("FILE", o->file, "scenario file (YAML)")->required();
@@ -57,6 +58,10 @@ void add_run_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--distributed", o->distributed,
                 "run every component in a node process of its own (`lifeline node`), over "
                 "Cyclone DDS on the loopback interface; the results are the same bit for bit");
+  cmd->add_option("--dds-domain", o->dds_domain,
+                  "with --distributed: the DDS domain id (default: one derived from the run "
+                  "id); runs that share a domain are kept apart by their discovery tags")
+      ->check(CLI::Range(0, 200));
   cmd->add_flag("--no-progress", o->no_progress, "no progress line even on a terminal");
   cmd->add_option("--log-level", o->log_level, "trace, debug, info, warn, error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
@@ -92,11 +97,18 @@ void add_run_command(CLI::App& app, int& exit_code) {
       comparisons = master::plan_comparisons(scenario, *plan);
       sim = std::make_unique<master::CoSimulation>(scenario, *plan, fmu_log_sink(log));
       if (o->distributed) {
-        // A run id of its own: the discovery tag and the domain id derive from it, so two
-        // runs at once never see each other's samples.
+        // A run id of its own: the discovery tag and the domain id derive from it. Two runs
+        // at once pick the same domain one time in 200 (or always, with --dds-domain); that
+        // is harmless: Cyclone ignores every participant whose discovery tag differs (the
+        // tag is made from the run id), so the two runs' readers and writers never match;
+        // even if they did, every command and result carries its run id and one of another
+        // run is counted and never used (protocol.h). The ports do not collide either:
+        // ParticipantIndex auto takes the first free index in the domain.
+        // (distributed_test runs two drills at once on one pinned domain.)
         const std::uint64_t run_id = dds::new_run_id();
         const std::string tag = dds::run_tag(run_id);
-        const int domain = dds::Participant::domain_for(run_id);
+        const int domain =
+            o->dds_domain >= 0 ? o->dds_domain : dds::Participant::domain_for(run_id);
         const std::string exe = std::filesystem::read_symlink("/proc/self/exe").string();
         nodes = std::make_unique<dds::NodeProcesses>();
         for (const auto& c : plan->components) nodes->spawn(exe, c.name, domain, tag);
@@ -108,6 +120,8 @@ void add_run_command(CLI::App& app, int& exit_code) {
       sim->initialize();
     } catch (const std::exception& e) {
       log->error("{}", e.what());
+      if (cluster && cluster->lost_node() >= 0)
+        nodes->kill(static_cast<std::size_t>(cluster->lost_node()));
       exit_code = 2;
       return;
     }
@@ -139,6 +153,13 @@ void add_run_command(CLI::App& app, int& exit_code) {
           score.observe(t, h);
           if (study) study->observe(t, h);
         });
+    // A node that hung (step timeout) would not obey the stop: killed now, reaped with the
+    // others when `nodes` goes, so no process outlives the run.
+    if (cluster && cluster->lost_node() >= 0) {
+      nodes->kill(static_cast<std::size_t>(cluster->lost_node()));
+      log->info("distributed: {} was given up; its process is killed",
+                cluster->describe(cluster->lost_node()));
+    }
     if (cluster) {
       std::uint64_t rejected = 0;
       for (int i = 0; i < cluster->size(); ++i) rejected += cluster->reply(i).rejected;

@@ -1,6 +1,7 @@
 #include "cluster.h"
 
 #include <algorithm>
+#include <cstdio>
 
 #include "lifeline.h"
 
@@ -124,8 +125,7 @@ void Cluster::setup(double start_time, double stop_time, double timeout_s) {
     while (matched_readers(n.setup_writer) == 0 || matched_readers(n.command_writer) == 0 ||
            matched_writers(results_) < static_cast<std::uint32_t>(i + 1)) {
       if (dds_time() > deadline)
-        throw NodeLost(describe(i) + " did not appear within " + std::to_string(timeout_s) + " s",
-                       i);
+        lose(i, describe(i) + " did not appear within " + std::to_string(timeout_s) + " s");
       dds_sleepfor(DDS_MSECS(1));
     }
   }
@@ -143,9 +143,8 @@ void Cluster::setup(double start_time, double stop_time, double timeout_s) {
     if (dds_time() > deadline)
       for (int i = 0; i < size(); ++i)
         if (nodes_[i]->pending)
-          throw NodeLost(
-              describe(i) + " did not answer its setup within " + std::to_string(timeout_s) + " s",
-              i);
+          lose(i, describe(i) + " did not answer its setup within " + std::to_string(timeout_s) +
+                      " s");
     if (!waitset_.wait_until(std::min(deadline, dds_time() + DDS_MSECS(500))))
       for (int i = 0; i < size(); ++i)
         if (nodes_[i]->pending) write_setup(i, start_time, stop_time);
@@ -178,16 +177,26 @@ void Cluster::send(int node, Op op, std::int64_t step, std::int64_t time_ns, std
 }
 
 void Cluster::wait() {
-  const dds_time_t deadline = dds_time() + round_trip_timeout_ns;
+  const dds_time_t deadline = dds_time() + round_trip_timeout_ns_;
   for (;;) {
     drain();
     if (pending_ == 0) return;
     check_liveliness();
     if (!waitset_.wait_until(deadline)) {
+      drain();  // an answer that came in with the deadline still counts
+      if (pending_ == 0) return;
+      char limit[64];
+      std::snprintf(limit, sizeof limit, " did not answer within %g s (step timeout)",
+                    static_cast<double>(round_trip_timeout_ns_) / 1e9);
       for (int i = 0; i < size(); ++i)
-        if (nodes_[i]->pending) throw NodeLost(describe(i) + " did not answer within 30 s", i);
+        if (nodes_[i]->pending) lose(i, describe(i) + limit);
     }
   }
+}
+
+void Cluster::lose(int node, const std::string& why) {
+  if (lost_ < 0) lost_ = node;
+  throw NodeLost(why, node);
 }
 
 void Cluster::drain() {
@@ -237,9 +246,9 @@ void Cluster::check_liveliness() {
   if (st.not_alive_count == 0) return;
   for (int i = 0; i < size(); ++i)
     if (nodes_[i]->publication == st.last_publication_handle)
-      throw NodeLost(describe(i) + " lost liveliness (the process died or hung)", i);
+      lose(i, describe(i) + " lost liveliness (the process died or hung)");
   for (int i = 0; i < size(); ++i)
-    if (nodes_[i]->pending) throw NodeLost(describe(i) + " lost liveliness", i);
+    if (nodes_[i]->pending) lose(i, describe(i) + " lost liveliness");
 }
 
 const NodeReply& Cluster::reply(int node) const {

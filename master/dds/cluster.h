@@ -61,8 +61,16 @@ class Cluster {
   std::vector<int>& integer_inputs(int node);
   // Writes the node's command; every component on it steps by step_ns (Op::step).
   void send(int node, Op op, std::int64_t step, std::int64_t time_ns, std::int64_t step_ns);
-  // Until every node sent to has answered; throws NodeLost.
+  // Until every node sent to has answered; throws NodeLost when one lost liveliness (killed)
+  // or did not answer within the round-trip timeout (hung: AUTOMATIC liveliness is asserted
+  // by Cyclone's own threads, so a node stuck in doStep stays alive).
   void wait();
+  // The round-trip timeout of wait() (the scenario's step_timeout); 10 s unless set.
+  void set_round_trip_timeout(std::int64_t ns) { round_trip_timeout_ns_ = ns; }
+  std::int64_t round_trip_timeout() const { return round_trip_timeout_ns_; }
+  // The node a NodeLost was thrown for (the first), or -1: it will not obey a stop, so its
+  // process is killed rather than waited for.
+  int lost_node() const { return lost_; }
   const NodeReply& reply(int node) const;
   // "node 'body' (components: body)"
   std::string describe(int node) const;
@@ -72,10 +80,11 @@ class Cluster {
   // Where results come from: for tests that play a misbehaving node.
   const Participant& participant() const { return participant_; }
 
-  static constexpr std::int64_t round_trip_timeout_ns = 30'000'000'000;
+  static constexpr std::int64_t default_round_trip_timeout_ns = 10'000'000'000;
 
  private:
   struct Node;
+  [[noreturn]] void lose(int node, const std::string& why);
   void write_setup(int node, double start_time, double stop_time);
   void drain();
   void check_liveliness();
@@ -89,6 +98,8 @@ class Cluster {
   Condition results_ready_;
   std::vector<std::unique_ptr<Node>> nodes_;
   int pending_ = 0;
+  int lost_ = -1;
+  std::int64_t round_trip_timeout_ns_ = default_round_trip_timeout_ns;
   std::uint64_t rejected_ = 0;
   bool stopped_ = false;
 };

@@ -50,6 +50,10 @@ void NodeProcesses::spawn(const std::string& exe, const std::string& name, int d
   pids_.push_back(pid);
 }
 
+void NodeProcesses::kill(std::size_t index) {
+  if (index < pids_.size()) ::kill(pids_[index], SIGKILL);
+}
+
 void NodeProcesses::finish(double grace_s) {
   timespec t0{};
   clock_gettime(CLOCK_MONOTONIC, &t0);

@@ -26,7 +26,10 @@ class NodeProcesses {
   // Waits up to grace_s for every node to exit (after the master told them to stop), then
   // SIGKILLs the rest; reaps all.
   void finish(double grace_s);
-  // SIGKILL one (tests of a lost node).
+  // SIGKILLs the index-th node spawned (one that will not obey a stop: hung or lost); it is
+  // reaped by finish(). Before finish() only.
+  void kill(std::size_t index);
+  // The nodes' pids in spawn order (tests of a lost node); empty after finish().
   const std::vector<pid_t>& pids() const { return pids_; }
 
  private:

@@ -34,3 +34,5 @@ endif()
 lifeline_add_test(distributed_test SOURCES distributed_test.cpp
                   LIBRARIES lifeline_master lifeline_dds lifeline_test_allocations
                   DEPENDS lifeline ${LIFELINE_TEST_FMUS})
+# The step timeout: a node whose FMU hangs in doStep (tests/fmus/hang_at).
+add_dependencies(distributed_test hang_at_fmu)

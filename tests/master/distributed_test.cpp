@@ -2,7 +2,9 @@
 // results.csv, byte for byte, as the in-process run (Gauss-Seidel, Jacobi, failures and
 // discards); a killed node is named within 1 s and the completed steps are kept; nodes leave
 // when the master dies; the master's macro-step allocates nothing; and a node and the master
-// both count and ignore stale, duplicate, foreign and out-of-order samples.
+// both count and ignore stale, duplicate, foreign and out-of-order samples; a node hung in
+// doStep is given up after the scenario's step_timeout; and two runs at once, even on one
+// DDS domain, stay apart.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -228,6 +230,58 @@ TEST_F(Distributed, AKilledNodeIsNamedAndTheCompletedStepsAreKept) {
   for (pid_t p : all_nodes) EXPECT_NE(::kill(p, 0), 0) << p;
 }
 
+// A node whose FMU hangs in doStep (tests/fmus/hang_at) stays alive for DDS (AUTOMATIC
+// liveliness is asserted by Cyclone's threads), so only the step timeout catches it: the same
+// clean failure as a lost node, exit 3, the node, its component, the step and the time named,
+// every completed row kept, every node process killed and reaped, and all within seconds.
+TEST_F(Distributed, AHungNodeIsGivenUpAfterTheStepTimeout) {
+  for (const std::string algorithm : {"gauss_seidel", "jacobi"}) {
+    SCOPED_TRACE(algorithm);
+    const fs::path file = dir_ / (algorithm + ".yaml"), out = dir_ / algorithm,
+                   log = dir_ / (algorithm + ".txt");
+    std::ofstream(file) << "scenario: hang\ntime: {stop: 2, step: 0.1}\nalgorithm: " << algorithm
+                        << "\nstep_timeout: 1\ncomponents:\n"
+                           "  decay: {fmu: exp_decay, parameters: {k: 1, x0: 1}}\n"
+                           "  hang: {fmu: hang_at, parameters: {t_hang: 0.5}}\n";
+    using clock = std::chrono::steady_clock;
+    const auto started = clock::now();
+    const pid_t run =
+        start({"run", file.string(), "--no-progress", "--distributed", "-o", out.string()}, log);
+    ASSERT_GT(run, 0);
+    // The nodes, seen while the master waits for the hung one.
+    std::vector<pid_t> nodes;
+    int status = 0;
+    pid_t done = 0;
+    while (done == 0 && clock::now() - started < std::chrono::seconds(20)) {
+      if (nodes.size() < 2) nodes = children(run, " node ");
+      done = ::waitpid(run, &status, WNOHANG);
+      if (done == 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    if (done == 0) {
+      ::kill(run, SIGKILL);
+      ::waitpid(run, &status, 0);
+    }
+    const double took = std::chrono::duration<double>(clock::now() - started).count();
+    const std::string text = slurp(log);
+    ASSERT_EQ(done, run) << "the run did not end within 20 s\n" << text;
+    ASSERT_TRUE(WIFEXITED(status)) << text;
+    EXPECT_EQ(WEXITSTATUS(status), 3) << text;
+    EXPECT_NE(text.find("component 'hang' failed at step 5 (t = 0.5 s): node 'hang' (component: "
+                        "hang) did not answer within 1 s (step timeout)"),
+              std::string::npos)
+        << text;
+    // Started, set up, five steps, one second of waiting, the report: a few seconds at most.
+    EXPECT_LT(took, 6.0) << text;
+    // The header, the row at t = 0 and the five completed steps.
+    EXPECT_EQ(lines(out / "results.csv"), 7u) << text;
+    ASSERT_EQ(nodes.size(), 2u) << text;
+    for (pid_t p : nodes) {
+      EXPECT_NE(::kill(p, 0), 0) << "node process " << p << " outlived the run";
+      ::kill(p, SIGKILL);  // never leave one behind, even when the test fails
+    }
+  }
+}
+
 // The master killed mid-run: its nodes notice (liveliness) and leave on their own.
 TEST_F(Distributed, NodesLeaveWhenTheMasterIsKilled) {
   const fs::path out = dir_ / "out", log = dir_ / "run.txt";
@@ -389,6 +443,72 @@ TEST(DistributedProtocol, StaleDuplicateForeignAndOutOfOrderSamplesAreCountedNot
   step(3.5, 9, 1, 2);  // seq 4, answered by the node, not by the forgeries
   EXPECT_EQ(cluster.rejected_results(), 2u);
   EXPECT_EQ(cluster.reply(0).rejected, 4u);
+}
+
+// Two distributed drills started at the same time on this machine: both succeed and both
+// give results.csv byte-identical to the in-process run, and neither sees a sample of the
+// other (nothing is rejected). Their domains are random (1 in 200 the same); the second test
+// pins both onto one domain, where only the discovery tags (one per run) keep them apart.
+class DistributedIsolation : public Distributed {
+ protected:
+  void two_at_once(const std::vector<std::string>& extra) {
+    const auto base =
+        lifeline("run " + drill_.string() + " --no-progress -o " + (dir_ / "base").string());
+    ASSERT_EQ(base.code, 0) << base.output;
+    const std::string expected = slurp(dir_ / "base" / "results.csv");
+    ASSERT_GT(expected.size(), 100000u);
+    pid_t runs[2];
+    for (int i = 0; i < 2; ++i) {
+      std::vector<std::string> args = {"run",
+                                       drill_.string(),
+                                       "--no-progress",
+                                       "--distributed",
+                                       "-o",
+                                       (dir_ / std::to_string(i)).string()};
+      args.insert(args.end(), extra.begin(), extra.end());
+      runs[i] = start(args, dir_ / (std::to_string(i) + ".txt"));
+      ASSERT_GT(runs[i], 0);
+    }
+    using clock = std::chrono::steady_clock;
+    const auto give_up = clock::now() + std::chrono::seconds(90);
+    for (int i = 0; i < 2; ++i) {
+      int status = 0;
+      pid_t done = 0;
+      while ((done = ::waitpid(runs[i], &status, WNOHANG)) == 0 && clock::now() < give_up)
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      if (done == 0) {  // never hang the suite: a run that mixed with the other may wait
+        ::kill(runs[i], SIGKILL);
+        ::waitpid(runs[i], &status, 0);
+      }
+      const std::string text = slurp(dir_ / (std::to_string(i) + ".txt"));
+      ASSERT_EQ(done, runs[i]) << "run " << i << " did not end within 90 s\n" << text;
+      ASSERT_TRUE(WIFEXITED(status)) << text;
+      EXPECT_EQ(WEXITSTATUS(status), 0) << text;
+      EXPECT_NE(text.find("distributed: 3 node processes"), std::string::npos) << text;
+      EXPECT_NE(text.find("results rejected by the master 0, commands rejected by nodes 0"),
+                std::string::npos)
+          << text;
+      EXPECT_TRUE(slurp(dir_ / std::to_string(i) / "results.csv") == expected)
+          << "run " << i << ": results.csv differs from the in-process run";
+    }
+  }
+};
+
+TEST_F(DistributedIsolation, TwoRunsAtOnceDoNotSeeEachOther) {
+  two_at_once({});
+}
+
+TEST_F(DistributedIsolation, TwoRunsOnTheSameDomainAreKeptApartByTheirTags) {
+  two_at_once({"--dds-domain", "77"});
+  // Both really were on domain 77, with different tags.
+  const std::string a = slurp(dir_ / "0" / "run.log"), b = slurp(dir_ / "1" / "run.log");
+  auto tag = [](const std::string& log) {
+    const auto at = log.find("DDS domain 77, tag ");
+    return at == std::string::npos ? std::string() : log.substr(at + 19, 20);
+  };
+  EXPECT_FALSE(tag(a).empty()) << a;
+  EXPECT_FALSE(tag(b).empty()) << b;
+  EXPECT_NE(tag(a), tag(b));
 }
 
 }  // namespace

@@ -398,9 +398,10 @@ TEST_F(ScenarioTest, OneDocumentOnly) {
 // ---- Schema -------------------------------------------------------------------------------
 
 TEST_F(ScenarioTest, UnknownKeysAtEveryLevelSayWhatIsAllowed) {
-  EXPECT_SCENARIO_ERROR(kBase + "algoritm: jacobi\n", 7, 1, "",
-                        "unknown key 'algoritm' (expected scenario, description, time, algorithm, "
-                        "components, connections, record, drill, metrics, pass, compare)");
+  EXPECT_SCENARIO_ERROR(
+      kBase + "algoritm: jacobi\n", 7, 1, "",
+      "unknown key 'algoritm' (expected scenario, description, time, algorithm, "
+      "step_timeout, components, connections, record, drill, metrics, pass, compare)");
   const ScenarioError e = error_of(kHead +
                                    "  body:\n"
                                    "    fmu: body_dynamics\n"
@@ -1042,6 +1043,32 @@ TEST_F(ScenarioTest, CompareNeverCrashesOnMangledInput) {
       }
     }
   }
+}
+
+// ---- step_timeout (distributed runs) --------------------------------------------------------
+
+TEST_F(ScenarioTest, StepTimeoutDefaultsToTenSecondsAndIsReadExactly) {
+  EXPECT_EQ(load_scenario(write(kBase)).step_timeout_ns, 10'000'000'000);
+  const Scenario s = load_scenario(write(kBase + "step_timeout: 0.25\n"));
+  EXPECT_EQ(s.step_timeout_ns, 250'000'000);
+  EXPECT_EQ(s.step_timeout_mark.line, 7);
+  EXPECT_EQ(s.step_timeout_mark.column, 15);
+  EXPECT_EQ(load_scenario(write(kBase + "step_timeout: \"2\"\n")).step_timeout_ns, 2'000'000'000);
+}
+
+TEST_F(ScenarioTest, StepTimeoutMustBeAPositiveNumberOfSeconds) {
+  EXPECT_SCENARIO_ERROR(kBase + "step_timeout: 0\n", 7, 15, "step_timeout",
+                        "the step timeout must be greater than 0 s, got 0 s");
+  EXPECT_SCENARIO_ERROR(kBase + "step_timeout: -1.5\n", 7, 15, "step_timeout",
+                        "the step timeout must be greater than 0 s, got -1.5 s");
+  EXPECT_SCENARIO_ERROR(kBase + "step_timeout: soon\n", 7, 15, "step_timeout",
+                        "expected a number of seconds, got 'soon'");
+  EXPECT_SCENARIO_ERROR(kBase + "step_timeout: 1e-10\n", 7, 15, "step_timeout",
+                        "1e-10 s is not a whole number of nanoseconds");
+  EXPECT_SCENARIO_ERROR(kBase + "step_timeout: [1]\n", 7, 15, "step_timeout",
+                        "expected a number of seconds, got a list");
+  EXPECT_SCENARIO_ERROR(kBase + "step_timeout:\n", 7, 1, "step_timeout",
+                        "expected a number of seconds");
 }
 
 }  // namespace

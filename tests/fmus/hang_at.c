@@ -1,0 +1,59 @@
+/* hang_at: x = time; fmi2DoStep never returns once t >= t_hang (a model stuck in a loop): it
+ * sleeps 10 ms at a time. A distributed master gives the node up after its step timeout and
+ * kills the process; in process this FMU hangs the master (nothing can interrupt a call).
+ * So that a forgotten process cannot linger forever, the step gives up after 300 s and
+ * returns fmi2Error. */
+#define _POSIX_C_SOURCE 200809L
+
+#include <time.h>
+
+#include "raw_fmu.h"
+
+enum { VR_X = 0, VR_T_HANG = 1 };
+
+typedef struct {
+  double t_hang;
+} Data;
+
+static void reset(void* data) {
+  ((Data*)data)->t_hang = 0.5;
+}
+
+static fmi2Status get(RawFmu* f, char type, fmi2ValueReference vr, void* value) {
+  const Data* d = (const Data*)f->data;
+  if (type != 'r') return raw_unknown_vr(f, type, vr);
+  switch (vr) {
+    case VR_X:
+      *(fmi2Real*)value = f->time;
+      return fmi2OK;
+    case VR_T_HANG:
+      *(fmi2Real*)value = d->t_hang;
+      return fmi2OK;
+  }
+  return raw_unknown_vr(f, type, vr);
+}
+
+static fmi2Status set(RawFmu* f, char type, fmi2ValueReference vr, const void* value) {
+  Data* d = (Data*)f->data;
+  if (type != 'r') return raw_unknown_vr(f, type, vr);
+  if (vr == VR_X) return raw_not_settable(f, "x", "it is an output");
+  if (vr != VR_T_HANG) return raw_unknown_vr(f, type, vr);
+  if (f->state != RAW_INSTANTIATED && f->state != RAW_INIT_MODE)
+    return raw_not_settable(f, "t_hang", "it is a fixed parameter");
+  d->t_hang = *(const fmi2Real*)value;
+  return fmi2OK;
+}
+
+static fmi2Status do_step(RawFmu* f, double t, double h) {
+  const Data* d = (const Data*)f->data;
+  (void)h;
+  if (t < d->t_hang) return fmi2OK;
+  const struct timespec tick = {0, 10 * 1000 * 1000};
+  for (int i = 0; i < 300 * 100; ++i) nanosleep(&tick, 0);
+  raw_log(f, fmi2Error, "logStatusError", "hung for 300 s at t=%g (t_hang=%g); giving up", t,
+          d->t_hang);
+  return fmi2Error;
+}
+
+const RawModel raw_model = {
+    "{6f0ac2d4-51b4-4c8e-9a57-0d1c2e3f4a06}", sizeof(Data), 0, reset, 0, get, set, do_step};
