@@ -18,6 +18,7 @@
 #include "co_simulation.h"
 #include "drill_report.h"
 #include "scenario.h"
+#include "scratch_dir.h"
 #include "test_files.h"
 #include "wiring.h"
 
@@ -29,21 +30,8 @@ using lifeline::testing::read_csv;
 
 namespace {
 
-class Master : public ::testing::Test {
+class Master : public lifeline::testing::ScratchDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("lifeline-master-" + std::to_string(::getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  fs::path write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p) << text;
-    return p;
-  }
   Plan plan(const fs::path& file, Scenario& s) {
     s = load_scenario(file);
     return plan_scenario(s, LIFELINE_FMU_DIR);
@@ -75,7 +63,6 @@ class Master : public ::testing::Test {
     if (out) *out = summary;
     return read_csv(dir_ / "results.csv", nullptr);
   }
-  fs::path dir_;
 };
 
 const char* kChain = R"(scenario: chain

@@ -5,6 +5,7 @@
 // nothing, and `lifeline run` on a shortened scenarios/verify_body.yaml.
 #include "comparison.h"
 #include "allocation_counter.h"
+#include "scratch_dir.h"
 #include "test_files.h"
 
 #include <gtest/gtest.h>
@@ -45,22 +46,8 @@ double wrapped(double angle) {
   return a > kPi ? 2 * kPi - a : a;
 }
 
-class Comparisons : public ::testing::Test {
+class Comparisons : public lifeline::testing::ScratchDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("lifeline-compare-" + std::to_string(::getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  fs::path write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p) << text;
-    return p;
-  }
-
   // Runs a scenario with its comparisons in-process, as `lifeline run` does.
   struct Study {
     Scenario scenario;
@@ -107,8 +94,6 @@ class Comparisons : public ::testing::Test {
     }
     return "no error";
   }
-
-  fs::path dir_;
 };
 
 // ---- Closed forms -------------------------------------------------------------------------

@@ -29,6 +29,7 @@
 #include "lifeline.h"
 #include "node_process.h"
 #include "scenario.h"
+#include "scratch_dir.h"
 #include "test_files.h"
 #include "wiring.h"
 
@@ -43,16 +44,8 @@ Result lifeline(const std::string& args) {
   return lifeline::testing::run_lifeline(args);
 }
 
-class Distributed : public ::testing::Test {
+class Distributed : public lifeline::testing::ScratchDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("lifeline-distributed-" + std::to_string(::getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   // Runs `scenario` in process and distributed; both results.csv files.
   std::pair<std::string, std::string> both_ways(const fs::path& scenario) {
     const auto a =
@@ -65,7 +58,6 @@ class Distributed : public ::testing::Test {
     return {slurp(dir_ / "a" / "results.csv"), slurp(dir_ / "b" / "results.csv")};
   }
 
-  fs::path dir_;
   const fs::path drill_ = fs::path(LIFELINE_SOURCE_DIR) / "scenarios" / "tumble_arrest.yaml";
 };
 

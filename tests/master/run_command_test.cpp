@@ -11,6 +11,7 @@
 #include <sstream>
 #include <string>
 
+#include "scratch_dir.h"
 #include "test_files.h"
 
 namespace fs = std::filesystem;
@@ -23,16 +24,8 @@ Result lifeline(const std::string& args) {
   return lifeline::testing::run_lifeline(args);
 }
 
-class RunCommand : public ::testing::Test {
+class RunCommand : public lifeline::testing::ScratchDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("lifeline-run-" + std::to_string(::getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
   const std::string drill_ = std::string(LIFELINE_SOURCE_DIR) + "/scenarios/tumble_arrest.yaml";
 };
 
