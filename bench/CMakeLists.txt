@@ -20,3 +20,8 @@ target_compile_definitions(dds_round_trip_bench PRIVATE LIFELINE_FMU_DIR="${LIFE
                            LIFELINE_EXE="$<TARGET_FILE:lifeline>")
 add_dependencies(dds_round_trip_bench lifeline feedthrough_fmu)
 add_subdirectory(hand_engines)  # the hand against MuJoCo and Bullet, when both are installed
+
+# Stereo frame time (render and read-back) of the trainee's view at the CV1's panel size and
+# render target; bench/render_bench.sh runs it on the CPU (llvmpipe) and on a GPU if present.
+add_executable(stereo_render_bench stereo_render_bench.cpp)
+target_link_libraries(stereo_render_bench PRIVATE stereo_render_model lifeline_warnings)

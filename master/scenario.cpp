@@ -319,7 +319,8 @@ Mark to_mark(const std::string& file, const YAML::Mark& m) {
 
 class Loader {
  public:
-  explicit Loader(const std::filesystem::path& file) : path_(file), file_(file.string()) {}
+  explicit Loader(const std::filesystem::path& file, int depth = 0)
+      : path_(file), file_(file.string()), depth_(depth) {}
 
   Scenario load();
 
@@ -364,6 +365,7 @@ class Loader {
 
   std::filesystem::path path_;
   std::string file_;
+  int depth_ = 0;  // how many scenarios extend this one
   Scenario s_;
 };
 
@@ -590,6 +592,27 @@ void Loader::read_components(const Value& v) {
     c.mark = spec.key_mark;
     const Fields f(*this, spec, {"fmu", "rate", "parameters"});
 
+    // A component the extended scenario has: without `fmu`, this spec tunes it (its rate,
+    // parameters merged by name); with one, it replaces it.
+    const auto inherited = std::find_if(s_.components.begin(), s_.components.end(),
+                                        [&](const ComponentSpec& b) { return b.name == name; });
+    if (inherited != s_.components.end() && !f.get("fmu")) {
+      if (const Value* rate = f.get("rate")) inherited->rate = positive_integer(*rate);
+      if (const Value* parameters = f.get("parameters"); present(parameters))
+        for (const auto& [pname, pvalue] :
+             entries(*parameters, "a mapping of parameter names to values")) {
+          if (!pvalue.node.IsScalar())
+            fail(pvalue.mark, pvalue.field,
+                 "expected a scalar value (string, number or bool), got " + got(pvalue.node));
+          std::erase_if(inherited->parameters,
+                        [&](const ParameterValue& p) { return p.name == pname; });
+          inherited->parameters.push_back(
+              ParameterValue{pname, pvalue.node.Scalar(), pvalue.key_mark, pvalue.mark});
+        }
+      continue;
+    }
+    if (inherited != s_.components.end()) s_.components.erase(inherited);
+
     const Value& fmu = f.require("fmu");
     c.fmu = text(fmu, "a project component or a path to an .fmu");
     c.fmu_mark = fmu.mark;
@@ -629,6 +652,7 @@ void Loader::read_components(const Value& v) {
 
 void Loader::read_connections(const Value& v) {
   std::map<std::string, std::string> driven;  // input endpoint -> the field that connects it
+  for (const Connection& c : s_.connections) driven.emplace(c.to.str(), c.to.mark.str());
   const auto connect = [&](const Connection& c, const Value& to) {
     if (auto [first, inserted] = driven.emplace(c.to.str(), to.field); !inserted)
       fail(c.to.mark, to.field,
@@ -963,9 +987,24 @@ Scenario Loader::load() {
 
   Value top{documents[0], "", mark_of(documents[0]), mark_of(documents[0])};
   if (top.mark.line == 0) top.mark = top.key_mark = start;
-  const Fields f(*this, top,
-                 {"scenario", "description", "time", "algorithm", "step_timeout", "components",
-                  "connections", "record", "drill", "metrics", "pass", "compare", "placement"});
+  const Fields f(
+      *this, top,
+      {"scenario", "extends", "description", "time", "algorithm", "step_timeout", "components",
+       "connections", "record", "drill", "metrics", "pass", "compare", "placement"});
+
+  // extends: FILE starts from another scenario (resolved against this file's folder): this
+  // file adds components and connections, merges parameters into components of the same
+  // name, and replaces every other section it gives.
+  const Value* extends = f.get("extends");
+  if (present(extends)) {
+    const std::string base = text(*extends, "a scenario file");
+    if (depth_ >= 8)
+      fail(extends->mark, extends->field, "scenarios extend each other too deeply (a cycle?)");
+    Loader parent(path_.parent_path() / base, depth_ + 1);
+    s_ = parent.load();
+    s_.file = path_;
+  }
+  const bool extending = present(extends);
 
   const Value& name = f.require("scenario");
   s_.name = text(name, "a scenario name");
@@ -975,7 +1014,7 @@ Scenario Loader::load() {
   if (const Value* description = f.get("description"); present(description))
     s_.description = text(*description);
 
-  read_time(f.require("time"));
+  if (const Value* time = f.get("time"); !extending || present(time)) read_time(f.require("time"));
 
   if (const Value* algorithm = f.get("algorithm")) {
     const std::string a = text(*algorithm, "an algorithm");
@@ -997,16 +1036,32 @@ Scenario Loader::load() {
            "the step timeout must be greater than 0 s, got " + timeout->node.Scalar() + " s");
   }
 
-  read_components(f.require("components"));
+  if (const Value* components = f.get("components"); !extending || present(components))
+    read_components(f.require("components"));
   if (const Value* connections = f.get("connections"); present(connections))
     read_connections(*connections);
-  if (const Value* record = f.get("record"); present(record)) read_record(*record);
+  if (const Value* record = f.get("record"); present(record)) {
+    s_.record = RecordSpec{};
+    read_record(*record);
+  }
   if (const Value* drill = f.get("drill"); present(drill)) read_drill(*drill);
-  if (const Value* metrics = f.get("metrics"); present(metrics)) read_metrics(*metrics);
+  if (const Value* metrics = f.get("metrics"); present(metrics)) {
+    s_.metrics.clear();
+    read_metrics(*metrics);
+  }
   // Before pass: a criterion may name a compared variable.
-  if (const Value* compare = f.get("compare"); present(compare)) read_compare(*compare);
-  if (const Value* pass = f.get("pass"); present(pass)) read_pass(*pass);
-  if (const Value* placement = f.get("placement"); present(placement)) read_placement(*placement);
+  if (const Value* compare = f.get("compare"); present(compare)) {
+    s_.compare.clear();
+    read_compare(*compare);
+  }
+  if (const Value* pass = f.get("pass"); present(pass)) {
+    s_.pass.clear();
+    read_pass(*pass);
+  }
+  if (const Value* placement = f.get("placement"); present(placement)) {
+    s_.placement.clear();
+    read_placement(*placement);
+  }
   return std::move(s_);
 }
 

@@ -7,6 +7,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev libpugixml-dev libzip-dev libcli11-dev libspdlog-dev libfmt-dev
   zip unzip
+  libegl-dev libopengl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri libstb-dev ffmpeg
 )
 missing=()
 for p in "${packages[@]}"; do

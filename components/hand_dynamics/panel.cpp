@@ -163,6 +163,26 @@ PanelReadings panel_readings(const PanelParameters& p, const PanelVector& q) {
   return r;
 }
 
+PanelVector panel_coordinates(const PanelParameters& p, const PanelReadings& r) {
+  auto unit = [&](int i, double reading) {
+    const ElementParameters& e = p.elements[i];
+    return e.lower + std::clamp(reading, 0.0, 1.0) * (e.upper - e.lower);
+  };
+  auto centred = [&](int i, double reading) {
+    return std::clamp(reading, -1.0, 1.0) * p.elements[i].upper;
+  };
+  PanelVector q;
+  q[kPwr] = unit(kPwr, r.pwr_switch);
+  q[kMode] = unit(kMode, r.mode_switch);
+  q[kRtrn] = unit(kRtrn, r.rtrn_button);
+  q[kAah] = unit(kAah, r.aah_button);
+  q[kJoyX] = centred(kJoyX, r.joy_x);
+  q[kJoyY] = centred(kJoyY, r.joy_y);
+  q[kJoyZ] = centred(kJoyZ, r.joy_z);
+  q[kJoyRot] = centred(kJoyRot, r.joy_rot);
+  return q;
+}
+
 PanelVector panel_rest(const PanelParameters& p) {
   PanelVector q = PanelVector::Zero();
   q[kPwr] = p.elements[kPwr].lower;

@@ -94,6 +94,9 @@ struct PanelReadings {
   double joy_x = 0, joy_y = 0, joy_z = 0, joy_rot = 0;
 };
 PanelReadings panel_readings(const PanelParameters& p, const PanelVector& q);
+// The inverse: the coordinates that give these readings (readings clamped to their ranges),
+// for drawing the panel from readings alone.
+PanelVector panel_coordinates(const PanelParameters& p, const PanelReadings& r);
 
 // The rest position: toggles off (at their lower stops), buttons out, joystick neutral.
 PanelVector panel_rest(const PanelParameters& p);

@@ -133,6 +133,9 @@ class Component {
   // history beyond its declared variables restarts it here, so that the run from the save
   // point and a run from the restored state are the same.
   virtual void state_saved() {}
+  // Called by fmi2Terminate: finish what the run produced (close files, flush a video) and
+  // throw ModelError if that fails, so the error reaches the master before the instance goes.
+  virtual void terminate() {}
   // The directory of the FMU's resources (from fmuResourceLocation), empty if none.
   void set_resource_dir(std::string dir) { resource_dir_ = std::move(dir); }
   const std::string& resource_dir() const { return resource_dir_; }

@@ -264,8 +264,11 @@ fmi2Status Instance::exit_initialization_mode() {
 
 fmi2Status Instance::terminate() {
   if (!allowed("fmi2Terminate", kStepComplete | kStepFailed)) return fmi2Error;
-  state_ = FmiState::terminated;
-  return fmi2OK;
+  return guarded("fmi2Terminate", [&] {
+    state_ = FmiState::terminated;
+    component_->terminate();
+    return fmi2OK;
+  });
 }
 
 fmi2Status Instance::reset() {

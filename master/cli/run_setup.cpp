@@ -28,6 +28,7 @@ master::Plan prepare_plan(const master::Scenario& scenario,
                           const std::filesystem::path& script_file) {
   master::Plan plan = master::plan_scenario(scenario, master::builtin_fmu_dir());
   master::attach_drill(plan, scenario, script_file);
+  master::place_outputs(plan, script_file.parent_path());
   return plan;
 }
 

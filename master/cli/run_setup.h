@@ -20,7 +20,8 @@ std::shared_ptr<spdlog::logger> make_run_log(const std::filesystem::path& file,
 // FMU log messages into the run's log, at the level their status implies.
 master::FmuLogSink fmu_log_sink(std::shared_ptr<spdlog::logger> log);
 
-// load FMUs, check the scenario against them, attach the drill script.
+// Load FMUs, check the scenario against them, attach the drill script, and put relative
+// `output` parameters in the run folder (the folder of script_file).
 master::Plan prepare_plan(const master::Scenario& scenario,
                           const std::filesystem::path& script_file);
 

@@ -390,7 +390,8 @@ TEST_F(ScenarioTest, EmptyFile) {
 
 TEST_F(ScenarioTest, TopLevelMustBeAMapping) {
   EXPECT_SCENARIO_ERROR("just a scalar\n", 1, 1, "", "got 'just a scalar'");
-  EXPECT_SCENARIO_ERROR("- scenario: t\n", 1, 1, "", "expected a mapping (scenario, description");
+  EXPECT_SCENARIO_ERROR("- scenario: t\n", 1, 1, "",
+                        "expected a mapping (scenario, extends, description");
 }
 
 TEST_F(ScenarioTest, OneDocumentOnly) {
@@ -403,7 +404,7 @@ TEST_F(ScenarioTest, OneDocumentOnly) {
 TEST_F(ScenarioTest, UnknownKeysAtEveryLevelSayWhatIsAllowed) {
   EXPECT_SCENARIO_ERROR(
       kBase + "algoritm: jacobi\n", 7, 1, "",
-      "unknown key 'algoritm' (expected scenario, description, time, algorithm, "
+      "unknown key 'algoritm' (expected scenario, extends, description, time, algorithm, "
       "step_timeout, components, connections, record, drill, metrics, pass, compare, placement)");
   const ScenarioError e = error_of(kHead +
                                    "  body:\n"
@@ -1214,6 +1215,103 @@ TEST_F(ScenarioTest, StepTimeoutMustBeAPositiveNumberOfSeconds) {
                         "expected a number of seconds, got a list");
   EXPECT_SCENARIO_ERROR(kBase + "step_timeout:\n", 7, 1, "step_timeout",
                         "expected a number of seconds");
+}
+
+}  // namespace
+}  // namespace lifeline::master
+
+namespace lifeline::master {
+namespace {
+
+// ---- extends ------------------------------------------------------------------------------
+
+class ExtendsTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("lifeline_extends_test_" + std::to_string(static_cast<long>(::getpid())));
+    fs::create_directories(dir_ / "sub");
+    std::ofstream(dir_ / "base.yaml") << kFull;
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path put(const std::string& name, const std::string& text) {
+    std::ofstream(dir_ / name) << text;
+    return dir_ / name;
+  }
+  fs::path dir_;
+};
+
+TEST_F(ExtendsTest, AddsComponentsMergesParametersAndReplacesSections) {
+  const Scenario base = load_scenario(dir_ / "base.yaml");
+  const Scenario s = load_scenario(put("sub/view.yaml", R"(scenario: view
+extends: ../base.yaml
+components:
+  body:
+    parameters: {mass: 300, r0.x: 2}
+  view:
+    fmu: stereo_render
+    parameters: {width: 64}
+connections:
+  - {from: body, to: view, variables: [r, q]}
+pass:
+  - {metric: peak_rate, below: 1}
+)"));
+  EXPECT_EQ(s.name, "view");
+  EXPECT_EQ(s.file, dir_ / "sub/view.yaml");
+  EXPECT_EQ(s.time.stop_ns, base.time.stop_ns);  // inherited
+  EXPECT_EQ(s.algorithm, Algorithm::jacobi);
+  ASSERT_EQ(s.components.size(), base.components.size() + 1);
+  const ComponentSpec& body = s.components[0];
+  EXPECT_EQ(body.fmu, "body_dynamics");
+  EXPECT_EQ(body.rate, 2);
+  std::map<std::string, std::string> p;
+  for (const ParameterValue& v : body.parameters) p[v.name] = v.text;
+  EXPECT_EQ(p["mass"], "300");        // overridden
+  EXPECT_EQ(p["r0.x"], "2");          // added
+  EXPECT_EQ(p["integrator"], "rk4");  // kept
+  EXPECT_EQ(s.components.back().name, "view");
+  EXPECT_EQ(s.connections.size(), base.connections.size() + 2);
+  ASSERT_EQ(s.pass.size(), 1u);  // replaced, not appended
+  EXPECT_EQ(s.pass[0].metric, "peak_rate");
+  EXPECT_EQ(s.metrics.size(), base.metrics.size());
+  ASSERT_TRUE(s.drill);
+  EXPECT_EQ(s.drill->script.size(), base.drill->script.size());
+}
+
+TEST_F(ExtendsTest, AnErrorInTheBaseNamesTheBaseFile) {
+  put("broken.yaml",
+      "scenario: b\ntime: {stop: 1, step: 0.1}\ncomponents:\n  body: {fmu: body_dynamics, rate: "
+      "fast}\n");
+  try {
+    load_scenario(put("top.yaml", "scenario: t\nextends: broken.yaml\n"));
+    FAIL();
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.mark.file, (dir_ / "broken.yaml").string());
+    EXPECT_EQ(e.mark.line, 4);
+  }
+}
+
+TEST_F(ExtendsTest, ACycleIsAnErrorNotAHang) {
+  put("a.yaml", "scenario: a\nextends: b.yaml\n");
+  put("b.yaml", "scenario: b\nextends: a.yaml\n");
+  try {
+    load_scenario(dir_ / "a.yaml");
+    FAIL();
+  } catch (const ScenarioError& e) {
+    EXPECT_THAT(e.message, HasSubstr("too deeply"));
+  }
+}
+
+TEST_F(ExtendsTest, AnInputDrivenTwiceAcrossFilesIsAnError) {
+  try {
+    load_scenario(put("twice.yaml",
+                      "scenario: t\nextends: base.yaml\nconnections:\n"
+                      "  - {from: operator.aah_button, to: panel.aah_button}\n"));
+    FAIL();
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.mark.line, 4);
+    EXPECT_THAT(e.message, HasSubstr("already connected"));
+  }
 }
 
 }  // namespace
