@@ -1044,7 +1044,13 @@ Scenario Loader::load() {
     s_.record = RecordSpec{};
     read_record(*record);
   }
-  if (const Value* drill = f.get("drill"); present(drill)) read_drill(*drill);
+  if (const Value* drill = f.get("drill"); present(drill)) {
+    // `drill: none` drops an extended scenario's script (a live run, flown by a person).
+    if (drill->node.IsScalar() && drill->node.Scalar() == "none")
+      s_.drill.reset();
+    else
+      read_drill(*drill);
+  }
   if (const Value* metrics = f.get("metrics"); present(metrics)) {
     s_.metrics.clear();
     read_metrics(*metrics);

@@ -384,7 +384,8 @@ void attach_drill(Plan& plan, const Scenario& scenario, const std::filesystem::p
 void place_outputs(Plan& plan, const std::filesystem::path& run_dir) {
   for (auto& c : plan.components)
     for (ParameterSetting& p : c.parameters)
-      if (p.variable->name == "output" && p.variable->type == VarType::string && !p.text.empty() &&
+      if ((p.variable->name == "output" || p.variable->name.ends_with(".output")) &&
+          p.variable->type == VarType::string && !p.text.empty() &&
           std::filesystem::path(p.text).is_relative())
         p.text = std::filesystem::absolute(run_dir / p.text).string();
 }

@@ -17,7 +17,8 @@ target_include_directories(stereo_render_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(stereo_render_scene PUBLIC Eigen3::Eigen hand_dynamics_model
                       PRIVATE lifeline_warnings)
 
-add_library(stereo_render_model STATIC gl_context.cpp renderer.cpp frame_output.cpp)
+add_library(stereo_render_model STATIC gl_context.cpp renderer.cpp frame_output.cpp
+                                        frame_pipeline.cpp)
 target_include_directories(stereo_render_model SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 target_link_libraries(stereo_render_model PUBLIC stereo_render_scene OpenGL::OpenGL OpenGL::EGL
                       Threads::Threads PRIVATE lifeline_warnings)

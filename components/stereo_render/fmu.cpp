@@ -1,15 +1,14 @@
 // stereo_render as an FMU: the variables of ICD.md bound to the renderer's view state and
-// settings. Set-up (EGL, shaders, meshes, the output) happens once when initialization ends;
-// a step renders the frames that fall in it and hands them to the writer thread.
+// settings. Set-up (EGL, shaders, meshes, the output) happens once, in initialization; a step
+// hands the frames that fall in it to the render thread (frame_pipeline.h) and goes on.
 #include <chrono>
 #include <cmath>
 #include <memory>
 #include <string>
 
 #include "component.h"
-#include "frame_output.h"
+#include "frame_pipeline.h"
 #include "hand_parameters.h"
-#include "renderer.h"
 
 namespace lifeline::stereo_render {
 namespace {
@@ -119,22 +118,20 @@ class StereoRenderComponent final : public sdk::Component {
   void initialize() override {
     settings_.platform = as_model_error(parse_platform, platform_);
     settings_.detail = static_cast<Detail>(detail_);
-    // Set up once: initialize() runs again on leaving initialization mode and after Reset.
-    if (!renderer_ || built_for_ != key()) {
-      output_stream_.reset();
-      renderer_.reset();
-      renderer_ = as_model_error(
-          [&](const RenderSettings& s) { return std::make_unique<StereoRenderer>(s); }, settings_);
-      built_for_ = key();
-    }
-    output_stream_.reset();
-    if (!output_.empty() && frame_rate_ > 0) {
+    // Set up once: initialize() runs again on leaving initialization mode and after Reset,
+    // which keep the pipeline when the parameters are the same (a Reset restarts the output).
+    const std::string key = settings_key() + "|" + output_;
+    if (!pipeline_ || built_for_ != key || frames_ > 0) {
+      pipeline_.reset();
       try {
-        output_stream_ = std::make_unique<FrameOutput>(output_, renderer_->frame_width(),
-                                                       renderer_->frame_height(), frame_rate_);
+        pipeline_ =
+            std::make_unique<FramePipeline>(settings_, frame_rate_ > 0 ? output_ : "", frame_rate_);
+      } catch (const RenderError& e) {
+        throw sdk::ModelError(e.what());
       } catch (const std::exception& e) {
         throw sdk::ModelError(std::string("output: ") + e.what());
       }
+      built_for_ = key;
     }
     frames_ = 0;
     frame_time_ = 0;
@@ -142,41 +139,32 @@ class StereoRenderComponent final : public sdk::Component {
 
   void step(double t, double h) override {
     if (frame_rate_ <= 0) return;
-    // Frame k shows time k / frame_rate; this step draws those in [t, t + h) from the inputs
-    // at t, held over the step like every other input.
+    // Frame k shows time k / frame_rate; this step hands over those in [t, t + h), drawn from
+    // the inputs at t, held over the step like every other input.
     const double end = (t + h) * frame_rate_ - 1e-9;
-    while (frames_ < end) {
-      const auto start = std::chrono::steady_clock::now();
-      const std::vector<std::uint8_t>* pixels = nullptr;
-      try {
-        pixels = &renderer_->render(state_);
-      } catch (const RenderError& e) {
-        throw sdk::ModelError(e.what());
+    try {
+      while (frames_ < end) {
+        pipeline_->submit(state_);
+        ++frames_;
       }
-      frame_time_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      if (output_stream_) {
-        try {
-          output_stream_->push(pixels->data());
-        } catch (const std::exception& e) {
-          throw sdk::ModelError(std::string("output: ") + e.what());
-        }
-      }
-      ++frames_;
+    } catch (const RenderError& e) {
+      throw sdk::ModelError(e.what());
     }
+    frame_time_ = pipeline_->last_frame_seconds();
   }
 
   void terminate() override {
-    if (!output_stream_) return;
+    if (!pipeline_) return;
     try {
-      output_stream_->flush();
-    } catch (const std::exception& e) {
-      throw sdk::ModelError(std::string("output: ") + e.what());
+      pipeline_->close();
+    } catch (const RenderError& e) {
+      throw sdk::ModelError(e.what());
     }
   }
 
  private:
   // What the renderer was built from; a Reset with the same parameters keeps it.
-  std::string key() const {
+  std::string settings_key() const {
     const RenderSettings& s = settings_;
     char text[512];
     std::snprintf(text, sizeof text,
@@ -196,8 +184,7 @@ class StereoRenderComponent final : public sdk::Component {
   double frame_rate_ = 25.0;
   int frames_ = 0;
   double frame_time_ = 0.0;
-  std::unique_ptr<StereoRenderer> renderer_;
-  std::unique_ptr<FrameOutput> output_stream_;
+  std::unique_ptr<FramePipeline> pipeline_;
   std::string built_for_;
 };
 

@@ -1278,6 +1278,13 @@ pass:
   EXPECT_EQ(s.drill->script.size(), base.drill->script.size());
 }
 
+TEST_F(ExtendsTest, DrillNoneDropsTheBasesScript) {
+  const Scenario s =
+      load_scenario(put("live.yaml", "scenario: live\nextends: base.yaml\ndrill: none\n"));
+  EXPECT_FALSE(s.drill);
+  EXPECT_TRUE(load_scenario(dir_ / "base.yaml").drill);
+}
+
 TEST_F(ExtendsTest, AnErrorInTheBaseNamesTheBaseFile) {
   put("broken.yaml",
       "scenario: b\ntime: {stop: 1, step: 0.1}\ncomponents:\n  body: {fmu: body_dynamics, rate: "
