@@ -76,6 +76,8 @@
 // at the offending key or value; the first problem found is the one reported.
 #include "scenario.h"
 
+#include "script.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include <cerrno>
@@ -712,19 +714,35 @@ void Loader::read_drill(const Value& v) {
   const Value& script = f.require("script");
   if (present(&script)) {
     for (const Value& item : items(script, "a list of events")) {
-      const Fields e(*this, item, {"at", "set", "to", "press", "for", "move", "over"});
+      const Fields e(*this, item,
+                     {"at", "set", "to", "press", "for", "move", "over", "left", "right"});
       DrillEvent event;
       event.mark = item.key_mark;
       const Value& at = e.require("at");
       event.at = number(at, "a number of seconds");
       if (event.at < 0) fail(at.mark, at.field, "must be >= 0 s, got " + at.node.Scalar());
 
+      // A gesture: {at: T, right: "flip pwr_switch on"}, checked with the whole script below.
+      const Value* hand = e.get("right") ? e.get("right") : e.get("left");
+      if (hand != nullptr) {
+        for (const char* other : {"set", "press", "move", "to", "for", "over",
+                                  e.get("right") && e.get("left") ? "left" : ""})
+          if (const Value* extra = *other ? e.get(other) : nullptr)
+            fail(extra->key_mark, item.field,
+                 std::string("a gesture ('left' or 'right') takes no '") + other + "'");
+        event.action = DrillAction::gesture;
+        event.reading = e.get("right") ? "right" : "left";
+        event.gesture = text(*hand, "a gesture (reach, press, flip, grasp, deflect, release)");
+        event.mark = hand->mark;
+        drill.script.push_back(std::move(event));
+        continue;
+      }
       // Exactly one action; with two, the one written second is pointed at.
       const Value* action = nullptr;
       std::string first;
       const std::string one_of =
-          "expected exactly one of 'set' (with 'to'), 'press' (with 'for') or 'move' (with 'to', "
-          "optional 'over')";
+          "expected exactly one of 'set' (with 'to'), 'press' (with 'for'), 'move' (with 'to', "
+          "optional 'over') or a gesture ('left' or 'right')";
       for (const auto& [key, kind] :
            {std::pair{"set", DrillAction::set}, std::pair{"press", DrillAction::press},
             std::pair{"move", DrillAction::move}}) {
@@ -788,10 +806,29 @@ void Loader::read_drill(const Value& v) {
               fail(over->mark, over->field, "must be >= 0 s (0 jumps), got " + over->node.Scalar());
           }
           break;
+        case DrillAction::gesture:  // read above
+          break;
       }
       drill.script.push_back(std::move(event));
     }
   }
+  // Gestures are checked by the operator's own parser as it will play them (they chain, so one
+  // is only valid after the ones before it); its line points back at the event. A script of
+  // readings and moves alone may be for any operator FMU, whose outputs the wiring checks.
+  const bool gestures = std::any_of(drill.script.begin(), drill.script.end(),
+                                    [](const auto& e) { return e.action == DrillAction::gesture; });
+  if (gestures) try {
+      devices::parse_script(drill_script_text(drill), "drill");
+    } catch (const devices::ScriptError& e) {
+      const std::string what = e.what();  // "drill:LINE: message"
+      int line = 0;
+      const std::size_t colon = what.find(':', 6);
+      std::from_chars(what.data() + 6, what.data() + std::min(colon, what.size()), line);
+      const std::size_t index = static_cast<std::size_t>(std::max(line - 2, 0));
+      const std::string message = colon == std::string::npos ? what : what.substr(colon + 2);
+      fail(index < drill.script.size() ? drill.script[index].mark : drill.mark, "drill.script",
+           message);
+    }
   s_.drill = std::move(drill);
 }
 
@@ -1072,6 +1109,38 @@ Scenario Loader::load() {
 }
 
 }  // namespace
+
+std::string drill_script_text(const Drill& drill) {
+  // Shortest round-trip decimals, so the file says 0.3 where the scenario does.
+  auto number = [](double v) {
+    char buf[32];
+    return std::string(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
+  };
+  std::string text =
+      "# time [s]  reading value [for duration [s]] | coordinate value over duration [s]"
+      "  (from the scenario)\n";
+  for (const auto& e : drill.script) {
+    if (e.action == DrillAction::gesture) {
+      text += number(e.at) + " " + e.reading + " " + e.gesture + "\n";
+      continue;
+    }
+    text += number(e.at) + " " + e.reading + " " + number(e.value);
+    switch (e.action) {
+      case DrillAction::set:
+        break;
+      case DrillAction::press:
+        text += " for " + number(e.duration);
+        break;
+      case DrillAction::move:  // always written, so a jump reads as one
+        text += " over " + number(e.duration);
+        break;
+      case DrillAction::gesture:
+        break;
+    }
+    text += "\n";
+  }
+  return text;
+}
 
 bool parse_seconds_ns(const std::string& text, std::int64_t& ns) {
   std::int64_t value = 0;

@@ -83,7 +83,7 @@ struct RecordSpec {
 
 // set: a panel reading takes a value; press: a reading at 1 for a while; move: a hand
 // target (the operator's left.qd[K] or right.qd[K]) goes linearly to a value.
-enum class DrillAction { set, press, move };
+enum class DrillAction { set, press, move, gesture };
 
 struct DrillEvent {
   double at = 0;  // s
@@ -91,6 +91,9 @@ struct DrillEvent {
   std::string reading;  // a panel reading of ICD.md ("aah_button"), or a coordinate to move
   double value = 0;     // set's and move's "to"; 1 for a press
   double duration = 0;  // s; press's "for" (> 0), move's "over" (>= 0, 0 jumps)
+  // A gesture of the scripted operator's hands (components/devices/script.h): `reading` is the
+  // hand ("right"), this the rest of the line ("flip pwr_switch on").
+  std::string gesture;
   Mark mark;
 };
 
@@ -99,6 +102,10 @@ struct Drill {
   std::vector<DrillEvent> script;
   Mark mark;
 };
+
+// The drill's script in the operator's plain-text format (components/devices/script.h):
+// a header line, then one event a line, in the scenario's order.
+std::string drill_script_text(const Drill& drill);
 
 enum class MetricKind {
   settle,    // time from which |x - center| <= within holds until the end (per variable,

@@ -237,7 +237,10 @@ Plan plan_scenario(const Scenario& scenario, const std::filesystem::path& fmu_di
                           "component " + describe_component(plan.components[oi]) +
                               " has no String parameter 'source' to play a script");
     for (const auto& ev : d.script) {
-      const ScalarVariable* v = md.find(ev.reading);
+      // A gesture moves a hand's targets: the operator must have them.
+      const std::string name =
+          ev.action == DrillAction::gesture ? ev.reading + ".qd[1]" : ev.reading;
+      const ScalarVariable* v = md.find(name);
       if (!v || v->causality != Causality::output || v->type != VarType::real)
         throw ScenarioError(ev.mark, "drill.script",
                             "'" + ev.reading + "' is not a Real output of component " +
@@ -335,32 +338,6 @@ std::vector<int> gauss_seidel_order(const Plan& plan, const Scenario& scenario) 
 }  // namespace lifeline::master
 
 namespace lifeline::master {
-
-std::string drill_script_text(const Drill& drill) {
-  // Shortest round-trip decimals, so the file says 0.3 where the scenario does.
-  auto number = [](double v) {
-    char buf[32];
-    return std::string(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
-  };
-  std::string text =
-      "# time [s]  reading value [for duration [s]] | coordinate value over duration [s]"
-      "  (from the scenario)\n";
-  for (const auto& e : drill.script) {
-    text += number(e.at) + " " + e.reading + " " + number(e.value);
-    switch (e.action) {
-      case DrillAction::set:
-        break;
-      case DrillAction::press:
-        text += " for " + number(e.duration);
-        break;
-      case DrillAction::move:  // always written, so a jump reads as one
-        text += " over " + number(e.duration);
-        break;
-    }
-    text += "\n";
-  }
-  return text;
-}
 
 void attach_drill(Plan& plan, const Scenario& scenario, const std::filesystem::path& script_file) {
   if (!scenario.drill) return;

@@ -69,16 +69,13 @@ std::vector<int> gauss_seidel_order(const Plan& plan, const Scenario& scenario);
 
 namespace lifeline::master {
 
-// The drill's script in the operator's plain-text format (components/devices/script.h),
-// one event a line, in the scenario's order.
-std::string drill_script_text(const Drill& drill);
-
 // Writes the drill's script to `script_file` and points the operator's `source` at it.
 void attach_drill(Plan& plan, const Scenario& scenario, const std::filesystem::path& script_file);
 
 // A String parameter named `output`, or ending in `.output`, is a file or folder its component
-// writes (the renderer's video or frames, the operator's recorded trace); a relative one is taken relative to the run's output folder, so that a
-// run's products stay together wherever the component runs.
+// writes (the renderer's video or frames, the operator's recorded trace); a relative one is taken
+// relative to the run's output folder, so that a run's products stay together wherever the
+// component runs.
 void place_outputs(Plan& plan, const std::filesystem::path& run_dir);
 
 }  // namespace lifeline::master

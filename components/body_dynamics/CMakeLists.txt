@@ -1,5 +1,6 @@
 add_library(body_dynamics_model STATIC body_dynamics.cpp)
-target_include_directories(body_dynamics_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(body_dynamics_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+                           PRIVATE ${LIFELINE_SDK_DIR})  # substeps.h
 target_link_libraries(body_dynamics_model PUBLIC Eigen3::Eigen PRIVATE lifeline_warnings)
 
 # The reference: the same right-hand side (derivative() of body_dynamics_model) integrated by

@@ -1,4 +1,5 @@
 #include "body_dynamics.h"
+#include "substeps.h"
 
 #include <algorithm>
 #include <charconv>
@@ -9,11 +10,6 @@
 namespace lifeline::body_dynamics {
 namespace {
 
-// A ratio h / max_step this close above an integer is rounding (0.3 / 0.1 = 3.0000000000000004),
-// not a request for one more sub-step; the sub-step is then longer than max_step by at most this.
-constexpr double kSubstepTolerance = 1e-9;
-// Keeps the double -> integer conversion defined; no real run comes near it.
-constexpr double kMaxSubsteps = 4.0e18;
 // Slack on the triangle inequality so that a flat body computed as I_z = I_x + I_y in another
 // order of operations is not rejected for a rounding error.
 constexpr double kTriangleSlack = 1e-12;
@@ -172,10 +168,7 @@ State initial_state(const Parameters& p) {
 }
 
 std::int64_t substep_count(const Parameters& p, double h) {
-  if (!(std::isfinite(h) && h > 0.0)) return 0;
-  const double n = std::ceil(h / p.max_step * (1.0 - kSubstepTolerance));
-  if (!(n > 1.0)) return 1;  // also a NaN ratio from unvalidated parameters
-  return static_cast<std::int64_t>(std::min(n, kMaxSubsteps));
+  return sdk::substep_count(h, p.max_step);
 }
 
 void step(const Parameters& p, State& s, const Inputs& u, double h) {

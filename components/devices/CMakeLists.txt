@@ -1,6 +1,11 @@
-add_library(devices_model STATIC script.cpp)
+# The operator: scripted drills (script, gestures), recorded sessions (trace), live trackers
+# over UDP (packet, udp_bridge), and the mapping from raw device readings to the paper's
+# coordinates. The hands' table and kinematics come from hand_dynamics (one description of
+# the geometry).
+add_library(devices_model STATIC script.cpp gestures.cpp mapping.cpp trace.cpp packet.cpp
+                          udp_bridge.cpp)
 target_include_directories(devices_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-# The hands' rest pose comes from the hand's own table (hand_dynamics/hand_parameters.h).
-target_link_libraries(devices_model PRIVATE hand_dynamics_model lifeline_warnings)
+target_link_libraries(devices_model PUBLIC hand_dynamics_model Threads::Threads
+                      PRIVATE lifeline_warnings)
 
 lifeline_add_fmu(devices SOURCES fmu.cpp LIBRARIES devices_model)

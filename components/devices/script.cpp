@@ -1,5 +1,6 @@
 // The scripted operator: parser and evaluation of the plain-text drill timeline (script.h).
 #include "script.h"
+#include "messages.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -9,6 +10,7 @@
 #include <cstring>
 #include <memory>
 
+#include "gestures.h"
 #include "hand_parameters.h"
 
 namespace lifeline::devices {
@@ -63,17 +65,6 @@ bool parse_number(std::string_view field, double& out) {
   if (!std::isfinite(value)) return false;
   out = value;
   return true;
-}
-
-std::string quoted(std::string_view s) {
-  return "'" + std::string(s) + "'";
-}
-
-// Shortest round-trip form of a number for messages.
-std::string number_text(double v) {
-  std::array<char, 32> buf{};
-  const auto res = std::to_chars(buf.data(), buf.data() + buf.size(), v);
-  return std::string(buf.data(), res.ptr);
 }
 
 [[noreturn]] void fail(std::string_view source, int line, const std::string& message) {
@@ -232,10 +223,188 @@ double progress(const HandMove& m, double t) {
   return (t - m.time) / m.duration;
 }
 
+// The fraction of the way covered at progress u, and its derivative d/du.
+double shape(HandProfile profile, double u) {
+  if (profile == HandProfile::linear) return u;
+  return u * u * u * (10.0 + u * (-15.0 + 6.0 * u));
+}
+double shape_rate(HandProfile profile, double u) {
+  if (profile == HandProfile::linear) return 1.0;
+  return 30.0 * u * u * (1.0 + u * (-2.0 + u));
+}
+
 double position_at(const HandMove& m, double t) {
   const double s = progress(m, t);
   // The end exactly, not from + (to - from), which may miss it by a rounding.
-  return s >= 1.0 ? m.to : m.from + s * (m.to - m.from);
+  return s >= 1.0 ? m.to : m.from + shape(m.profile, s) * (m.to - m.from);
+}
+
+// A gesture line: TIME SIDE GESTURE ARGUMENTS (script.h).
+bool is_side(std::string_view field) {
+  return field == "left" || field == "right";
+}
+
+Gesture parse_gesture(const std::vector<std::string_view>& fields, double time,
+                      std::string_view source_name, int line_no) {
+  Gesture g;
+  g.time = time;
+  g.line = line_no;
+  g.hand = fields[1] == "left" ? Hand::left : Hand::right;
+  if (fields.size() < 3) {
+    fail(source_name, line_no,
+         "missing gesture after " + quoted(fields[1]) +
+             " (reach, press, flip, grasp, deflect, release, push)");
+  }
+  const std::string_view kind = fields[2];
+  std::size_t used = 3;
+  const auto element = [&](const char* what) -> std::string_view {
+    if (fields.size() <= used) fail(source_name, line_no, std::string("missing ") + what);
+    return fields[used++];
+  };
+  const auto seconds_after = [&](std::string_view word, double& out) {
+    if (fields.size() > used && fields[used] == word) {
+      if (fields.size() <= used + 1) {
+        fail(source_name, line_no, "missing duration after " + quoted(word));
+      }
+      if (!parse_number(fields[used + 1], out)) {
+        fail(source_name, line_no, "bad number " + quoted(fields[used + 1]) + " for duration");
+      }
+      if (!(out > 0)) {
+        fail(source_name, line_no, "duration must be positive, got " + number_text(out));
+      }
+      used += 2;
+    }
+  };
+  if (kind == "reach") {
+    g.kind = GestureKind::reach;
+    const std::string_view e = element("element to reach");
+    if (e == "joystick") {
+      g.joystick = true;
+    } else if (!parse_reading(e, g.element) || is_joystick(g.element)) {
+      fail(source_name, line_no,
+           "cannot reach " + quoted(e) +
+               " (valid: pwr_switch, mode_switch, rtrn_button, aah_button, joystick)");
+    }
+  } else if (kind == "press") {
+    g.kind = GestureKind::press;
+    const std::string_view e = element("button to press");
+    if (!parse_reading(e, g.element) ||
+        (g.element != Reading::rtrn_button && g.element != Reading::aah_button)) {
+      fail(source_name, line_no, "cannot press " + quoted(e) + " (valid: rtrn_button, aah_button)");
+    }
+    g.duration = kHoldSeconds;
+    seconds_after("for", g.duration);
+  } else if (kind == "flip") {
+    g.kind = GestureKind::flip;
+    const std::string_view e = element("switch to flip");
+    if (!parse_reading(e, g.element) ||
+        (g.element != Reading::pwr_switch && g.element != Reading::mode_switch)) {
+      fail(source_name, line_no, "cannot flip " + quoted(e) + " (valid: pwr_switch, mode_switch)");
+    }
+    const std::string_view to = element("'on' or 'off' after the switch");
+    if (to != "on" && to != "off") {
+      fail(source_name, line_no, "expected 'on' or 'off', got " + quoted(to));
+    }
+    g.value = to == "on" ? 1.0 : 0.0;
+  } else if (kind == "grasp") {
+    g.kind = GestureKind::grasp;
+    const std::string_view e = element("'joystick' after grasp");
+    if (e != "joystick") {
+      fail(source_name, line_no, "cannot grasp " + quoted(e) + " (valid: joystick)");
+    }
+    g.joystick = true;
+  } else if (kind == "deflect") {
+    g.kind = GestureKind::deflect;
+    const std::string_view e = element("axis to deflect");
+    if (!parse_reading(e, g.element) || !is_joystick(g.element)) {
+      fail(source_name, line_no,
+           "cannot deflect " + quoted(e) + " (valid: joy.x, joy.y, joy.z, joy.rot)");
+    }
+    const std::string_view v = element("value after the axis");
+    if (!parse_number(v, g.value)) {
+      fail(source_name, line_no, "bad number " + quoted(v) + " for value of " + std::string(e));
+    }
+    if (g.value < -1.0 || g.value > 1.0) {
+      fail(source_name, line_no,
+           "value " + number_text(g.value) + " for " + std::string(e) + " out of range [-1, 1]");
+    }
+    g.duration = kDeflectSeconds;
+    seconds_after("over", g.duration);
+  } else if (kind == "push") {
+    g.kind = GestureKind::push;
+    const std::string_view e = element("'joystick' after push");
+    if (e != "joystick") {
+      fail(source_name, line_no, "cannot push " + quoted(e) + " (valid: joystick)");
+    }
+    g.joystick = true;
+    const std::string_view a = element("axis to push");
+    if (!parse_reading(a, g.element) ||
+        (g.element != Reading::joy_x && g.element != Reading::joy_y)) {
+      fail(source_name, line_no,
+           "cannot push the joystick along " + quoted(a) + " (valid: joy.x, joy.y)");
+    }
+    const std::string_view sign = element("'+' or '-' after the axis");
+    if (sign != "+" && sign != "-") {
+      fail(source_name, line_no, "expected '+' or '-', got " + quoted(sign));
+    }
+    g.value = sign == "+" ? 1.0 : -1.0;
+    g.duration = kHoldSeconds;
+    seconds_after("for", g.duration);
+  } else if (kind == "release") {
+    g.kind = GestureKind::release;
+  } else {
+    fail(source_name, line_no,
+         "unknown gesture " + quoted(kind) +
+             " (valid: reach, press, flip, grasp, deflect, release, push)");
+  }
+  if (fields.size() > used) {
+    fail(source_name, line_no, "trailing garbage " + quoted(fields[used]));
+  }
+  return g;
+}
+
+void sort_and_chain(Script& script) {
+  std::stable_sort(script.moves.begin(), script.moves.end(),
+                   [](const HandMove& a, const HandMove& b) { return a.time < b.time; });
+  // Each move starts where its coordinate's target is at its time: at rest, at the end of the
+  // previous move, or part way along it when that move has not ended yet.
+  std::array<std::array<const HandMove*, kHandCoordinates>, kHands> previous{};
+  for (HandMove& m : script.moves) {
+    const HandMove*& before =
+        previous[static_cast<std::size_t>(m.hand)][static_cast<std::size_t>(m.coordinate)];
+    m.from = before != nullptr ? position_at(*before, m.time) : hand_rest(m.hand, m.coordinate);
+    before = &m;
+  }
+}
+
+// Expands the gestures, in time order, into moves: each from the hand's targets at its time
+// (the coordinate moves and the earlier gestures), what the hand holds carried along.
+void expand_gestures(Script& script, std::vector<Gesture>& gestures, std::string_view source_name) {
+  std::stable_sort(gestures.begin(), gestures.end(),
+                   [](const Gesture& a, const Gesture& b) { return a.time < b.time; });
+  std::array<HandState, kHands> state{rest_state(Hand::left), rest_state(Hand::right)};
+  std::array<double, kHands> busy_until{-1.0, -1.0};
+  std::array<int, kHands> busy_line{0, 0};
+  for (const Gesture& g : gestures) {
+    const auto h = static_cast<std::size_t>(g.hand);
+    if (g.time < busy_until[h]) {
+      fail(source_name, g.line,
+           "gesture starts at " + number_text(g.time) + " s, before the " +
+               std::string(g.hand == Hand::left ? "left" : "right") + " hand's gesture of line " +
+               std::to_string(busy_line[h]) + " ends at " +
+               number_text(std::round(busy_until[h] * 1e9) / 1e9) + " s");
+    }
+    sort_and_chain(script);
+    const HandTargets now = evaluate_hands(script, g.time);
+    for (int k = 0; k < kHandCoordinates; ++k)
+      state[h].q[k] = now.qd[h][static_cast<std::size_t>(k)];
+    try {
+      busy_until[h] = plan_gesture(g, state[h], script.moves);
+    } catch (const GestureError& e) {
+      fail(source_name, g.line, e.what());
+    }
+    busy_line[h] = g.line;
+  }
 }
 
 }  // namespace
@@ -271,6 +440,7 @@ double hand_rest(Hand hand, int coordinate) {
 
 Script parse_script(std::string_view text, std::string_view source_name) {
   Script script;
+  std::vector<Gesture> gestures;
   int line_no = 0;
   std::size_t pos = 0;
   while (pos < text.size()) {
@@ -296,7 +466,9 @@ Script parse_script(std::string_view text, std::string_view source_name) {
       fail(source_name, line_no,
            "missing reading and value (expected TIME READING VALUE [for DURATION])");
     }
-    if (looks_like_coordinate(fields[1])) {
+    if (is_side(fields[1])) {
+      gestures.push_back(parse_gesture(fields, time, source_name, line_no));
+    } else if (looks_like_coordinate(fields[1])) {
       script.moves.push_back(parse_move(fields, time, source_name, line_no));
     } else {
       script.events.push_back(parse_event(fields, time, source_name, line_no));
@@ -306,17 +478,8 @@ Script parse_script(std::string_view text, std::string_view source_name) {
   // the order of the text so the later line wins.
   std::stable_sort(script.events.begin(), script.events.end(),
                    [](const ScriptEvent& a, const ScriptEvent& b) { return a.time < b.time; });
-  std::stable_sort(script.moves.begin(), script.moves.end(),
-                   [](const HandMove& a, const HandMove& b) { return a.time < b.time; });
-  // Each move starts where its coordinate's target is at its time: at rest, at the end of the
-  // previous move, or part way along it when that move has not ended yet.
-  std::array<std::array<const HandMove*, kHandCoordinates>, kHands> previous{};
-  for (HandMove& m : script.moves) {
-    const HandMove*& before =
-        previous[static_cast<std::size_t>(m.hand)][static_cast<std::size_t>(m.coordinate)];
-    m.from = before != nullptr ? position_at(*before, m.time) : hand_rest(m.hand, m.coordinate);
-    before = &m;
-  }
+  if (!gestures.empty()) expand_gestures(script, gestures, source_name);
+  sort_and_chain(script);
   return script;
 }
 
@@ -365,7 +528,9 @@ HandTargets evaluate_hands(const Script& script, double t) {
     const auto k = static_cast<std::size_t>(m.coordinate);
     out.qd[h][k] = position_at(m, t);
     const bool moving = m.duration > 0 && t < m.time + m.duration;
-    out.qd_dot[h][k] = moving ? (m.to - m.from) / m.duration : 0.0;
+    out.qd_dot[h][k] =
+        moving ? shape_rate(m.profile, (t - m.time) / m.duration) * (m.to - m.from) / m.duration
+               : 0.0;
   }
   return out;
 }

@@ -21,6 +21,35 @@
 // the same coordinate, which it then replaces) to VALUE over DURATION; "over 0", or no
 // "over", is a jump. The rate qd_dot[K] is the move's slope while it lasts and 0 otherwise.
 // Every target starts at hand_rest(), so a connected hand holds still until it is moved.
+//
+// Gestures move a whole hand (all 21 targets) by inverse kinematics on the hand model
+// (gestures.h), in minimum-jerk segments that start and end at rest:
+//
+//   # time [s]   hand    gesture
+//   1.0          right   flip     pwr_switch on        # or off; also mode_switch
+//   3.0          right   press    rtrn_button for 0.3  # or aah_button; "for" is the hold
+//   5.0          right   reach    rtrn_button          # any element, or joystick
+//   6.0          right   grasp    joystick
+//   7.5          right   deflect  joy.x 1 over 0.5     # joy.x, joy.y, joy.z, joy.rot in [-1, 1]
+//   8.5          right   release
+//   10.0         right   push     joystick joy.x + for 1.0   # or -; also joy.y
+//
+// Their durations: reach 0.8 s (the index fingertip rises to a safe height above the panel,
+// goes over, comes down 1 cm in front of the element); press 1.4 s plus the hold (reach, in
+// past the cap's travel 0.3 s, hold, default 0.3 s, out 0.3 s); flip 1.6 s (reach behind the
+// lever's tip, through it past the detent 0.5 s, up 0.3 s); grasp 1.2 s (reach over the grip,
+// down around it and pinch it between index and thumb 0.4 s); deflect "over D", default 0.5 s
+// (the held grip carried to the axis' value, 0 back to neutral, the other axes kept); release
+// 1.2 s (open, rise, back to hand_rest()); push 1.7 s plus the hold (the index fingertip,
+// pointing down, reaches 1 cm behind the grip: for joy.x + on the -x side of its rear end, for
+// - in front of its front end, for joy.y on its side below the AAH cap; in 0.3 s, pushing it
+// along the axis past its full travel; hold, "for D", default 0.3 s; out 0.3 s; up 0.3 s, the
+// grip springing back to neutral). Each gesture starts where the hand's targets are at
+// its time, so gestures chain; a gesture of a hand must not start before that hand's previous
+// gesture has ended, deflect needs a grasp before it, and reach, press, flip, grasp and push need
+// the hand free (released). Played through hand_dynamics' hands, grasp and deflect do not yet
+// hold the grip (the pinch's fingers pass through it; tests/devices/gestures_test.cpp keeps
+// their test disabled): a drill that deflects the joystick uses push.
 #pragma once
 
 #include <array>
@@ -71,6 +100,11 @@ bool parse_hand_coordinate(std::string_view name, Hand& hand, int& coordinate);
 // numbers are repeated here; a change there must be made here too.
 double hand_rest(Hand hand, int coordinate);  // coordinate 0-based
 
+// How a move goes from `from` to `to`: at a constant rate, or minimum-jerk (s = 10 u^3 -
+// 15 u^4 + 6 u^5 of the elapsed fraction u: rate and acceleration 0 at both ends), which the
+// gestures use so that the PD-driven hand is never kicked.
+enum class HandProfile { linear, minimum_jerk };
+
 struct HandMove {
   double time = 0;  // s
   Hand hand{};
@@ -79,6 +113,7 @@ struct HandMove {
   double to = 0;        // m or rad
   double duration = 0;  // s; 0 = jump
   int line = 0;         // 1-based line in the source text
+  HandProfile profile = HandProfile::linear;
 };
 
 struct Script {

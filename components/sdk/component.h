@@ -17,6 +17,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -140,8 +141,18 @@ class Component {
   void set_resource_dir(std::string dir) { resource_dir_ = std::move(dir); }
   const std::string& resource_dir() const { return resource_dir_; }
 
+  // A message to the importer's logger (fmi2OK or fmi2Warning, category "logEvents"). For
+  // events of set-up and of the run's end, never in step(): the per-step path logs nothing.
+  void log(const std::string& text, bool warning = false) const {
+    if (logger_) logger_(text, warning);
+  }
+  void set_logger(std::function<void(const std::string&, bool)> logger) {
+    logger_ = std::move(logger);
+  }
+
  private:
   std::string resource_dir_;
+  std::function<void(const std::string&, bool)> logger_;
 };
 
 // Defined once by each FMU (LIFELINE_COMPONENT below): a new instance of its component.

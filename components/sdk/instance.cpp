@@ -128,6 +128,9 @@ Instance* Instance::instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2S
   try {
     auto component = make_component();
     Instance* self = new Instance(std::move(component), name, functions, loggingOn != 0);
+    self->component_->set_logger([self](const std::string& text, bool warning) {
+      self->log(warning ? fmi2Warning : fmi2OK, "logEvents", "%s", text.c_str());
+    });
     const std::string guid = guid_of(self->component_->identity(), self->ports_.variables());
     if (!fmuGUID || guid != fmuGUID) {
       self->log(fmi2Error, "logStatusError",

@@ -7,3 +7,7 @@ lifeline_add_test(scenario_test SOURCES scenario_test.cpp
 lifeline_add_test(hand_scenario_test SOURCES hand_scenario_test.cpp
                   LIBRARIES lifeline_scenario lifeline_master devices_model hand_dynamics_model
                   DEPENDS lifeline devices_fmu hand_dynamics_fmu panel_logic_fmu)
+
+# A recorded session streamed over UDP into a real-time run, against the same trace from file.
+lifeline_add_test(live_bridge_test SERIAL SOURCES live_bridge_test.cpp
+                  DEPENDS lifeline devices_fmu hand_dynamics_fmu panel_logic_fmu)

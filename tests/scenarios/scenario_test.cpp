@@ -422,11 +422,12 @@ TEST_F(ScenarioTest, UnknownKeysAtEveryLevelSayWhatIsAllowed) {
                         "unknown key 'evry' (expected variables, every)");
   EXPECT_SCENARIO_ERROR(kBase + "drill: {operator: operator, script: [], speed: 2}\n", 7, 41,
                         "drill", "unknown key 'speed' (expected operator, script)");
-  EXPECT_SCENARIO_ERROR(kBase +
-                            "drill:\n  operator: operator\n  script:\n"
-                            "    - {at: 1, press: aah_button, for: 1, fro: 2}\n",
-                        10, 42, "drill.script[0]",
-                        "unknown key 'fro' (expected at, set, to, press, for, move, over)");
+  EXPECT_SCENARIO_ERROR(
+      kBase +
+          "drill:\n  operator: operator\n  script:\n"
+          "    - {at: 1, press: aah_button, for: 1, fro: 2}\n",
+      10, 42, "drill.script[0]",
+      "unknown key 'fro' (expected at, set, to, press, for, move, over, left, right)");
   EXPECT_SCENARIO_ERROR(kBase + "metrics:\n  m: {kind: max, of: body.r.x, units: m}\n", 8, 32,
                         "metrics.m",
                         "unknown key 'units' (expected kind, of, norm, center, within, unit)");
@@ -743,11 +744,21 @@ TEST_F(ScenarioTest, DrillEventIsEitherSetOrPress) {
   EXPECT_SCENARIO_ERROR(
       kDrill + "    - {at: 1, set: pwr_switch, to: 1, press: aah_button, for: 1}\n", 10, 39,
       "drill.script[0]",
-      "expected exactly one of 'set' (with 'to'), 'press' (with 'for') or 'move' (with 'to', "
-      "optional 'over'), got 'set' and 'press'");
+      "expected exactly one of 'set' (with 'to'), 'press' (with 'for'), 'move' (with 'to', "
+      "optional 'over') or a gesture ('left' or 'right'), got 'set' and 'press'");
   EXPECT_SCENARIO_ERROR(kDrill + "    - {at: 1}\n", 10, 7, "drill.script[0]",
-                        "expected exactly one of 'set' (with 'to'), 'press' (with 'for') or "
-                        "'move' (with 'to', optional 'over')");
+                        "expected exactly one of 'set' (with 'to'), 'press' (with 'for'), "
+                        "'move' (with 'to', optional 'over') or a gesture ('left' or 'right')");
+}
+
+TEST_F(ScenarioTest, AGestureTheOperatorCannotPlayPointsAtItsEvent) {
+  // The second gesture starts before the first has ended: the operator's parser says so, and
+  // the error points at the scenario's event, not at the generated script.
+  EXPECT_SCENARIO_ERROR(kDrill + "    - {at: 1, right: flip pwr_switch on}\n" +
+                            "    - {at: 1.5, right: press rtrn_button}\n",
+                        11, 24, "drill.script", "before");
+  EXPECT_SCENARIO_ERROR(kDrill + "    - {at: 1, right: wave hello}\n", 10, 22, "drill.script",
+                        "gesture");
 }
 
 TEST_F(ScenarioTest, DrillSetNeedsTo) {

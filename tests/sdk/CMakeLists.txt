@@ -3,6 +3,6 @@
 lifeline_add_test(fmi_api_test SOURCES fmi_api_test.cpp
                   LIBRARIES lifeline_fmi2 pugixml::pugixml ${CMAKE_DL_LIBS}
                   DEPENDS body_dynamics_fmu body_reference_fmu panel_logic_fmu devices_fmu
-                          hand_dynamics_fmu)
+                          hand_dynamics_fmu camera_rig_fmu stereo_render_fmu)
 target_compile_definitions(fmi_api_test PRIVATE
   LIFELINE_FMU_STAGING="${CMAKE_BINARY_DIR}/fmu_staging")

@@ -124,8 +124,8 @@ fmi2Component into(const Fmu& f, State s) {
 }
 
 TEST(FmiApi, LibrariesExportOnlyTheFmi2Functions) {
-  for (const char* id :
-       {"body_dynamics", "panel_logic", "devices", "body_reference", "hand_dynamics"}) {
+  for (const char* id : {"body_dynamics", "panel_logic", "devices", "body_reference",
+                         "hand_dynamics", "camera_rig", "stereo_render"}) {
     const std::string cmd = std::string("nm -D --defined-only ") + LIFELINE_FMU_STAGING + "/" + id +
                             "/binaries/linux64/" + id + ".so";
     FILE* p = popen(cmd.c_str(), "r");
@@ -335,7 +335,8 @@ void expect_bit_identical(const std::vector<double>& a, const std::vector<double
 }
 
 TEST(FmiApi, SavedStateGivesIdenticalContinuations) {
-  for (const char* id : {"body_dynamics", "panel_logic", "body_reference", "hand_dynamics"}) {
+  for (const char* id :
+       {"body_dynamics", "panel_logic", "body_reference", "hand_dynamics", "camera_rig"}) {
     SCOPED_TRACE(id);
     auto f = open(id);
     fmi2Component c = into(*f, State::step_complete);

@@ -1,0 +1,132 @@
+// The scripted operator's gestures: "press the RTRN button", "flip PWR on", "grasp the joystick
+// and push it forward", turned into hand targets q_d that make hand_dynamics' gloved fingers
+// really operate the panel. Two parts:
+//
+// Inverse kinematics on the hand model (hand_dynamics' tree and tables, never copies): damped
+// least squares on points of the hand's bodies (point_jacobian_row), one row per CCS axis, with
+// a posture term in the task's null space that keeps the fingers in a natural shape for the
+// gesture (a pointing hand, a pinch), the finger joints clamped to their limits. Deterministic:
+// a fixed iteration cap and no randomness, so a script always plans the same targets.
+//
+// Planning: a gesture becomes a chain of key poses of the whole hand (21 coordinates), each
+// reached by a minimum-jerk segment (HandProfile::minimum_jerk: position, rate and
+// acceleration continuous, the rate 0 at every key pose). Paths avoid the panel: the hand first
+// rises to a safe height above the panel's highest point, then goes over, then down.
+//
+// The geometry comes from hand_dynamics (eva_glove_hand, safer_hand_controller, panel_pose);
+// where a gesture aims is said at each gesture in gestures.cpp.
+#pragma once
+
+#include <array>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "forward_kinematics.h"
+#include "hand_model.h"
+#include "panel.h"
+#include "script.h"
+
+namespace lifeline::devices {
+
+// ---- Inverse kinematics ------------------------------------------------------------------
+
+// A point fixed in a body (body frame) that should come to `target` (CCS).
+struct PointGoal {
+  int body = 0;
+  hand_dynamics::Vec3 point_in_body = hand_dynamics::Vec3::Zero();
+  hand_dynamics::Vec3 target = hand_dynamics::Vec3::Zero();
+  double weight = 1.0;
+};
+
+struct IkSettings {
+  int max_iterations = 300;    // the fixed cap
+  int polish_iterations = 30;  // the last ones without the posture term, for the 1e-5 m goal
+  double tolerance = 1e-5;     // m, on every goal point
+  double damping = 1e-3;       // lambda of (J J^T + lambda^2 I)
+  double posture_gain = 0.3;   // per iteration, toward the posture, in the null space
+  double max_step = 0.05;      // m or rad per iteration per coordinate
+};
+
+struct IkResult {
+  hand_dynamics::JointVector q = hand_dynamics::JointVector::Zero();
+  double error = 0;  // m, the largest distance of a goal point from its target
+  int iterations = 0;
+  bool converged = false;
+};
+
+// Solves for q from `start`, the finger joints kept within their limits, the null space drawn
+// toward `posture`. At most 8 goals.
+IkResult solve_ik(const hand_dynamics::HandModel& model, std::span<const PointGoal> goals,
+                  const hand_dynamics::JointVector& posture,
+                  const hand_dynamics::JointVector& start, const IkSettings& settings = {});
+
+// The fingertip of a finger (0 thumb .. 4 little): its distal phalanx's end, the centre of the
+// capsule's cap, in the distal body's frame; and the body.
+int fingertip_body(int finger);
+hand_dynamics::Vec3 fingertip_in_body(int finger);
+hand_dynamics::Vec3 fingertip(const hand_dynamics::HandModel& model,
+                              const hand_dynamics::JointVector& q, int finger);
+// Where the fingertip points (the distal phalanx's x in CCS).
+hand_dynamics::Vec3 fingertip_direction(const hand_dynamics::HandModel& model,
+                                        const hand_dynamics::JointVector& q, int finger);
+
+// The two goals that put `finger`'s tip at `tip` pointing along `direction` (unit): the tip,
+// and the distal phalanx's joint one phalanx length behind it.
+std::array<PointGoal, 2> fingertip_goals(int finger, const hand_dynamics::Vec3& tip,
+                                         const hand_dynamics::Vec3& direction);
+
+// ---- Gestures ----------------------------------------------------------------------------
+
+enum class GestureKind { reach, press, flip, grasp, deflect, release, push };
+
+// What a script line asks of a hand.
+struct Gesture {
+  double time = 0;  // s
+  Hand hand = Hand::right;
+  GestureKind kind = GestureKind::reach;
+  Reading element = Reading::pwr_switch;  // reach/press/flip: the element; deflect/push: axis
+  bool joystick = false;                  // reach joystick / grasp joystick
+  double value = 0;     // flip: 1 on, 0 off; deflect: the axis' value; push: +1 or -1
+  double duration = 0;  // press, push: the hold; deflect: the move (s)
+  int line = 0;
+};
+
+// How long each takes (s), documented in script.h.
+inline constexpr double kReachSeconds = 0.8;     // rise 0.3, over 0.3, down 0.2
+inline constexpr double kPushSeconds = 0.3;      // press: in, and again out
+inline constexpr double kHoldSeconds = 0.3;      // press: default hold
+inline constexpr double kFlipSeconds = 0.5;      // flip: through the lever
+inline constexpr double kWithdrawSeconds = 0.3;  // flip: up and clear
+inline constexpr double kCloseSeconds = 0.4;     // grasp: the pinch closes
+inline constexpr double kDeflectSeconds = 0.5;   // deflect: default
+inline constexpr double kReleaseSeconds = 1.2;   // open 0.3, rise 0.3, to the neutral pose 0.6
+// push: reach 0.8, in kPushSeconds, the hold, out kPushSeconds, up kWithdrawSeconds.
+
+// Where a hand is between gestures: its last key pose and what it holds.
+struct HandState {
+  hand_dynamics::JointVector q = hand_dynamics::JointVector::Zero();
+  bool holding = false;
+  // While holding: the pinch pose with the grip at rest, and the commanded grip coordinates
+  // (kJoyX .. kJoyRot of hand_dynamics::PanelVector).
+  hand_dynamics::JointVector grasp = hand_dynamics::JointVector::Zero();
+  hand_dynamics::PanelVector grip = hand_dynamics::PanelVector::Zero();
+};
+
+HandState rest_state(Hand hand);
+
+// Thrown for a gesture that cannot be planned (deflect without a grasp, an unreachable
+// target); the script parser adds SOURCE:LINE.
+struct GestureError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// The moves of one gesture from `state` (updated to where the gesture leaves the hand): every
+// coordinate of the hand, minimum-jerk, `from` filled in. The end time is returned.
+double plan_gesture(const Gesture& g, HandState& state, std::vector<HandMove>& moves);
+
+// How long a gesture takes.
+double gesture_duration(const Gesture& g);
+
+}  // namespace lifeline::devices
