@@ -329,6 +329,55 @@ JointVector pinch(Hand hand, const hd::PanelVector& grip, double open, const Joi
   return r.q;
 }
 
+// The grasp from above: the palm flat over the grip's rear part (its normal down onto the grip's
+// top, kPalmAbove over the axis), the fingers forward along the grip; the index, middle and ring
+// straight over the grip and the AAH cap, the thumb and the little finger bent down either side
+// of the grip, already beside it as the hand comes down and closing across (y) onto it, each
+// tip aimed kGraspSqueeze inside the grip's surface at its axis height so that the fingers' own
+// stiffness holds it.
+constexpr int kLittle = 4;
+constexpr double kPalmAbove = 0.0445;     // m, the palm's mid-plane over the grip's axis
+constexpr double kWristBehind = 0.09;     // m, the wrist behind the grip's frame origin
+constexpr double kThumbSqueeze = 0.010;   // m
+constexpr double kLittleSqueeze = 0.005;  // m, the little finger is the stiffer across
+constexpr double kGraspOpen = 0.015;      // m, each tip's gap from the grip before closing
+constexpr double kThumbStation = 0.03;    // m, grip x of the thumb's tip
+constexpr double kLittleStation = 0.035;  // m, grip x of the little finger's tip
+
+JointVector grasp_posture() {
+  JointVector q = JointVector::Zero();
+  for (int f : {kIndex, 2, 3}) q[hd::finger_body(f, 0)] = 0.0;
+  const double little[3] = {0.6, 0.2, 0.1};
+  const double thumb[3] = {0.4, 0.3, 0.3};
+  for (int k = 0; k < 3; ++k) {
+    q[hd::finger_body(kLittle, k)] = little[k];
+    q[hd::finger_body(kThumb, k)] = thumb[k];
+  }
+  return q;
+}
+
+JointVector grasp_pose(Hand hand, const hd::PanelVector& grip, double open,
+                       const JointVector& start) {
+  const hd::PanelParameters& p = panel();
+  const GripFrame g = grip_frame(rest_with_grip(grip));
+  const double thumb_side = hand == Hand::left ? 1.0 : -1.0;
+  const auto in_ccs = [&](const Vec3& v) -> Vec3 { return g.origin + g.rotation * v; };
+  const Vec3 wrist(-kWristBehind, 0.0, -kPalmAbove);
+  // The wrist's position; the palm's turn (near flat, the posture's) is the fingers' choice.
+  std::array<PointGoal, 3> goals;
+  goals[0] = {hd::kPalm, Vec3::Zero(), in_ccs(wrist), 1.0};
+  const auto tip = [&](int finger, double station, double side, double squeeze) {
+    const double d = p.grip_radius + fingertip_radius(finger) - squeeze + open;
+    return PointGoal{fingertip_body(finger), fingertip_in_body(finger),
+                     in_ccs(Vec3(station, side * d, 0.0)), 1.0};
+  };
+  goals[1] = tip(kThumb, kThumbStation, thumb_side, kThumbSqueeze);
+  goals[2] = tip(kLittle, kLittleStation, -thumb_side, kLittleSqueeze);
+  const IkResult r = solve_ik(hand_model(hand), goals, grasp_posture(), start);
+  if (!r.converged) fail("cannot grasp the joystick (" + std::to_string(1e3 * r.error) + " mm)");
+  return r.q;
+}
+
 // The holding hand carried rigidly with the grip from its rest to `grip`: points of the palm
 // and the two pinching tips, moved by the grip's motion, solved from the hand's pose.
 JointVector carried(Hand hand, const JointVector& grasp, const hd::PanelVector& grip,
@@ -347,7 +396,7 @@ JointVector carried(Hand hand, const JointVector& grasp, const hd::PanelVector& 
   for (int i = 0; i < 3; ++i)
     goals[i] = {hd::kPalm, palm[i], moved(hd::body_point(d, hd::kPalm, palm[i])), 1.0};
   for (int i = 0; i < 2; ++i) {
-    const int f = i == 0 ? kIndex : kThumb;
+    const int f = i == 0 ? kLittle : kThumb;
     goals[3 + i] = {fingertip_body(f), fingertip_in_body(f),
                     moved(hd::body_point(d, fingertip_body(f), fingertip_in_body(f))), 1.0};
   }
@@ -529,9 +578,9 @@ double plan_gesture(const Gesture& g, HandState& s, std::vector<HandMove>& moves
     }
     case GestureKind::grasp: {
       // Over the open pinch from above, down around the grip, closed.
-      const JointVector open = pinch(g.hand, s.grip, kPinchOpen, pinch_posture(g.hand));
+      const JointVector open = grasp_pose(g.hand, s.grip, kGraspOpen, grasp_posture());
       reach_pose(chain, g.hand, s, open);
-      chain.to(pinch(g.hand, s.grip, 0.0, open), kCloseSeconds);
+      chain.to(grasp_pose(g.hand, s.grip, 0.0, open), kCloseSeconds);
       s.holding = true;
       s.grasp = s.q;
       s.grip.setZero();
@@ -559,7 +608,7 @@ double plan_gesture(const Gesture& g, HandState& s, std::vector<HandMove>& moves
     case GestureKind::release: {
       if (s.holding) {
         // Open the pinch where the grip is now, and let the grip spring back.
-        const JointVector open = pinch(g.hand, s.grip, kPinchOpen, s.q);
+        const JointVector open = grasp_pose(g.hand, s.grip, kGraspOpen, s.q);
         chain.to(open, 0.3);
         s.holding = false;
         s.grip.setZero();

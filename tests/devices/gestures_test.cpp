@@ -330,16 +330,11 @@ struct Deflection {
 };
 
 class GraspAndDeflect : public ::testing::TestWithParam<Deflection> {};
+class GraspAndDeflectNotYet : public GraspAndDeflect {};
 
-// Not yet met, so disabled (run with --gtest_also_run_disabled_tests): the pinch planned by
-// `grasp joystick` puts the right hand's palm beside the grip (+y) and reaches the index across
-// the grip's top to its far side, so the index's proximal and middle phalanges pass through the
-// grip while the hand comes down (about 2 cm deep in the planned pose) and the closing knocks
-// every axis to its stop. The pinch needs the palm over the grip with the index and thumb down
-// either side of it, behind the AAH cap.
-TEST_P(GraspAndDeflect, DISABLED_TakesTheAxisOverAndReturns) {
-  const Deflection& d = GetParam();
-  // Grasp 0.2-1.4, deflect 1.6-2.1, held to 2.4, back 2.4-2.9, release 3.0-4.2.
+// Grasp 0.2-1.4, deflect 1.6-2.1, held to 2.4, back 2.4-2.9, release 3.0-4.2: the palm flat
+// over the grip, the thumb and the little finger closed on its sides.
+void take_the_axis_over_and_back(const Deflection& d) {
   const std::string text = "0.2 right grasp joystick\n1.6 right deflect " + std::string(d.axis) +
                            " " + std::to_string(d.value) + "\n2.4 right deflect " + d.axis +
                            " 0\n3.0 right release\n";
@@ -354,18 +349,33 @@ TEST_P(GraspAndDeflect, DISABLED_TakesTheAxisOverAndReturns) {
   EXPECT_LT(run.deepest, kMaxPenetration);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Axes, GraspAndDeflect,
-    ::testing::Values(Deflection{"joy.x", 1, &R::joy_x}, Deflection{"joy.x", -1, &R::joy_x},
-                      Deflection{"joy.y", 1, &R::joy_y}, Deflection{"joy.y", -1, &R::joy_y},
-                      Deflection{"joy.z", 1, &R::joy_z}, Deflection{"joy.z", -1, &R::joy_z},
-                      Deflection{"joy.rot", 1, &R::joy_rot},
-                      Deflection{"joy.rot", -1, &R::joy_rot}),
-    [](const ::testing::TestParamInfo<Deflection>& p) {
-      std::string name =
-          std::string(p.param.axis).substr(4) + (p.param.value > 0 ? "_plus" : "_minus");
-      return name;
-    });
+TEST_P(GraspAndDeflect, TakesTheAxisOverAndReturns) {
+  take_the_axis_over_and_back(GetParam());
+}
+
+// Not yet met, so disabled (run with --gtest_also_run_disabled_tests): joy.y - knocks joy.x
+// to about -0.56 and joy.z - takes joy.z and joy.rot past -0.5 the other way.
+TEST_P(GraspAndDeflectNotYet, DISABLED_TakesTheAxisOverAndReturns) {
+  take_the_axis_over_and_back(GetParam());
+}
+
+std::string deflection_name(const ::testing::TestParamInfo<Deflection>& p) {
+  return std::string(p.param.axis).substr(4) + (p.param.value > 0 ? "_plus" : "_minus");
+}
+
+INSTANTIATE_TEST_SUITE_P(Axes, GraspAndDeflect,
+                         ::testing::Values(Deflection{"joy.x", 1, &R::joy_x},
+                                           Deflection{"joy.x", -1, &R::joy_x},
+                                           Deflection{"joy.y", 1, &R::joy_y},
+                                           Deflection{"joy.z", 1, &R::joy_z},
+                                           Deflection{"joy.rot", 1, &R::joy_rot},
+                                           Deflection{"joy.rot", -1, &R::joy_rot}),
+                         deflection_name);
+
+INSTANTIATE_TEST_SUITE_P(Axes, GraspAndDeflectNotYet,
+                         ::testing::Values(Deflection{"joy.y", -1, &R::joy_y},
+                                           Deflection{"joy.z", -1, &R::joy_z}),
+                         deflection_name);
 
 struct PushCase {
   const char* axis;
