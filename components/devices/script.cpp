@@ -1,6 +1,7 @@
 // The scripted operator: parser and evaluation of the plain-text drill timeline (script.h).
 #include "script.h"
 #include "messages.h"
+#include "text_file.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -487,19 +488,8 @@ Script load_script(const std::string& path) {
   const auto fail_read = [&path](int err) {
     throw ScriptError(path + ": cannot read: " + std::strerror(err));
   };
-  errno = 0;
-  const std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"),
-                                                          &std::fclose);
-  if (!f) fail_read(errno);
   std::string text;
-  std::array<char, 4096> buf{};
-  for (;;) {
-    const std::size_t n = std::fread(buf.data(), 1, buf.size(), f.get());
-    text.append(buf.data(), n);
-    if (n < buf.size()) break;
-  }
-  // fopen succeeds on a directory on Linux; the read then fails with EISDIR.
-  if (std::ferror(f.get())) fail_read(errno != 0 ? errno : EIO);
+  if (const int err = read_text_file(path, text)) fail_read(err);
   return parse_script(text, path);
 }
 
