@@ -278,10 +278,11 @@ bool ends_with(const std::string& text, std::string_view suffix) {
          text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-// A hand target of the operator (ICD.md): left.qd[K] or right.qd[K], K = 1..21 written as the
-// FMU names it (no sign, no leading zero). Checked here, not only against the FMU, because
-// the devices script moves these and only these.
-bool is_hand_coordinate(const std::string& text) {
+// A target of the operator that a drill moves (ICD.md): a hand's left.qd[K] or right.qd[K],
+// K = 1..21 written as the FMU names it (no sign, no leading zero), or a head angle. Checked
+// here, not only against the FMU, because the devices script moves these and only these.
+bool is_operator_coordinate(const std::string& text) {
+  if (text == "head.yaw" || text == "head.pitch" || text == "head.roll") return true;
   std::string_view rest = text;
   if (rest.starts_with("left.qd["))
     rest.remove_prefix(8);
@@ -759,10 +760,11 @@ void Loader::read_drill(const Value& v) {
         event.action = kind;
       }
       if (action == nullptr) fail(item.key_mark, item.field, one_of);
-      event.reading = text(
-          *action, event.action == DrillAction::move ? "a hand coordinate" : "a panel reading");
+      event.reading =
+          text(*action, event.action == DrillAction::move ? "a hand coordinate or a head angle"
+                                                          : "a panel reading");
       if (event.reading.empty()) fail(action->mark, action->field, "the reading cannot be empty");
-      const bool coordinate = is_hand_coordinate(event.reading);
+      const bool coordinate = is_operator_coordinate(event.reading);
       const Value* to = e.get("to");
       const Value* duration = e.get("for");
       const Value* over = e.get("over");
@@ -770,7 +772,8 @@ void Loader::read_drill(const Value& v) {
         fail(over->key_mark, over->field, "'over' goes with 'move'");
       if (coordinate && event.action != DrillAction::move)
         fail(action->mark, action->field,
-             "a hand coordinate changes by 'move' (with 'to', and 'over' for a ramp), got " +
+             "a hand coordinate or a head angle changes by 'move' (with 'to', and 'over' for a "
+             "ramp), got " +
                  in_quotes(event.reading));
       switch (event.action) {
         case DrillAction::set:
@@ -793,7 +796,8 @@ void Loader::read_drill(const Value& v) {
         case DrillAction::move:
           if (!coordinate)
             fail(action->mark, action->field,
-                 "expected a hand coordinate left.qd[K] or right.qd[K] (K = 1..21), got " +
+                 "expected a hand coordinate left.qd[K] or right.qd[K] (K = 1..21) or a head angle "
+                 "head.yaw, head.pitch or head.roll, got " +
                      in_quotes(event.reading));
           if (duration != nullptr)
             fail(duration->key_mark, duration->field,

@@ -2,10 +2,10 @@
 # functional scheme (figure 7), devices -> hand_dynamics -> panel_logic -> body_dynamics, and
 # the trainee's view (camera_rig -> stereo_render). No reading is set directly: the scripted
 # operator's gestures move the right hand's fingers, and the fingers operate the panel. They
-# switch PWR on, engage attitude hold with the joystick's button, select TRAN, deflect the
-# joystick (a fingertip pushes the grip forward: the hand does not grasp it yet), and press
-# RTRN. The drill passes on the same criteria as tumble_arrest.yaml and
-# writes view.mp4, the trainee's stereo view, into the run's folder.
+# switch PWR on, engage attitude hold with the joystick's button, select TRAN, grasp the
+# joystick and push it forward, and press RTRN; the head looks down at the hand controller
+# while the hand works it and out again in between. The drill passes on the same criteria as
+# tumble_arrest.yaml and writes view.mp4, the trainee's stereo view, into the run's folder.
 scenario: tumble_arrest_hands
 description: "Arrest the tumble and return, every command given by the virtual hand's fingers"
 time: {start: 0, stop: 150, step: 0.001}   # hand_dynamics' dt is 1 ms
@@ -69,11 +69,18 @@ record:
 drill:
   operator: operator
   script:
+    - {at: 0.0, move: head.pitch, to: -0.9, over: 0.6}   # look down at the hand controller
     - {at: 0.5, right: flip pwr_switch on}
     - {at: 2.2, right: press aah_button for 0.3}
+    - {at: 4.0, move: head.pitch, to: 0, over: 1.0}      # look out while the tumble stops
+    - {at: 11.0, move: head.pitch, to: -0.9, over: 0.8}
     - {at: 12.0, right: flip mode_switch on}
-    - {at: 14.0, right: push joystick joy.x + for 1.0}   # TRAN: +x thrust while held
+    - {at: 14.0, right: grasp joystick}
+    - {at: 15.4, right: deflect joy.x 1 over 0.5}          # TRAN: +x thrust while held
+    - {at: 16.4, right: deflect joy.x 0 over 0.5}
+    - {at: 16.9, right: release}
     - {at: 19.0, right: press rtrn_button for 0.3}
+    - {at: 21.0, move: head.pitch, to: 0, over: 1.0}      # and watch the way back
 
 metrics:
   time_to_arrest:   {kind: settle, of: [body.omega.x, body.omega.y, body.omega.z], within: 0.0175, unit: s}

@@ -19,8 +19,6 @@
 namespace lifeline::devices {
 namespace {
 
-constexpr const char* kHeadAngles[] = {"head.yaw", "head.pitch", "head.roll"};
-
 // Comma-separated IPv4 addresses, or "any".
 std::vector<std::string> split_senders(const std::string& text) {
   std::vector<std::string> out;
@@ -70,8 +68,8 @@ class DevicesComponent final : public sdk::Component {
       }
     }
     p.local("time", time_, 0.0, "time of the readings (end of the last step)");
-    for (int i = 0; i < 3; ++i)
-      p.output(kHeadAngles[i], head_[i], "rad",
+    for (int i = 0; i < kHeadAngles; ++i)
+      p.output(std::string(head_angle_name(i)), head_[i], "rad",
                "head rotation relative to the torso (R = Rz(yaw) Ry(pitch) Rx(roll))",
                Feedthrough::none);
     p.output("packets.gaps", gaps_, "bridge: sequence numbers missed", Feedthrough::none);
@@ -140,6 +138,7 @@ class DevicesComponent final : public sdk::Component {
     }
     readings_ = evaluate(script_, time_);
     targets_ = evaluate_hands(script_, time_);
+    head_ = evaluate_head(script_, time_);
   }
 
   void terminate() override {

@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "hand_parameters.h"
+#include "scene.h"
 
 namespace lifeline::devices {
 
@@ -332,17 +333,20 @@ JointVector pinch(Hand hand, const hd::PanelVector& grip, double open, const Joi
 // The grasp from above: the palm flat over the grip's rear part (its normal down onto the grip's
 // top, kPalmAbove over the axis), the fingers forward along the grip; the index, middle and ring
 // straight over the grip and the AAH cap, the thumb and the little finger bent down either side
-// of the grip, already beside it as the hand comes down and closing across (y) onto it, each
-// tip aimed kGraspSqueeze inside the grip's surface at its axis height so that the fingers' own
-// stiffness holds it.
+// of the grip, already beside it as the hand comes down and closing across (y) onto it.
+//
+// The squeeze is a force, not a depth: the tips are first placed on the grip's surface (IK),
+// then each finger's joints are offset by K^-1 J^T F, the joint displacement at which the
+// hand's own PD stiffness K (hand_dynamics' default_gains) pushes the tip with F = kGripForce
+// (gestures.h) toward the grip's axis. The two forces are then equal and opposite whatever the
+// fingers' stiffness, so closing the hand does not shove the grip sideways, and the friction they
+// give, 2 mu kGripForce, carries the grip along every axis.
 constexpr int kLittle = 4;
-constexpr double kPalmAbove = 0.0445;     // m, the palm's mid-plane over the grip's axis
-constexpr double kWristBehind = 0.09;     // m, the wrist behind the grip's frame origin
-constexpr double kThumbSqueeze = 0.010;   // m
-constexpr double kLittleSqueeze = 0.005;  // m, the little finger is the stiffer across
-constexpr double kGraspOpen = 0.015;      // m, each tip's gap from the grip before closing
-constexpr double kThumbStation = 0.03;    // m, grip x of the thumb's tip
-constexpr double kLittleStation = 0.035;  // m, grip x of the little finger's tip
+constexpr double kPalmAbove = 0.0445;  // m, the palm's mid-plane over the grip's axis
+constexpr double kWristBehind = 0.09;  // m, the wrist behind the grip's frame origin
+constexpr double kGraspOpen = 0.015;   // m, each tip's gap from the grip before closing
+// Both tips at the same station along the grip, so that their equal forces make no turn.
+constexpr double kTipStation = 0.033;  // m, grip x of the thumb's and the little finger's tips
 
 JointVector grasp_posture() {
   JointVector q = JointVector::Zero();
@@ -356,6 +360,35 @@ JointVector grasp_posture() {
   return q;
 }
 
+// Offsets `finger`'s joints of q so that its PD stiffness pushes the tip with `force` (CCS).
+void press_with(const hd::HandModel& model, int finger, const Vec3& force, JointVector& q) {
+  static const hd::HandGains gains = hd::default_gains(model);
+  hd::HandData d;
+  d.q = q;
+  hd::forward_kinematics(model, d);
+  const int body = fingertip_body(finger);
+  const Vec3 at = hd::body_point(d, body, fingertip_in_body(finger));
+  JointVector torque = JointVector::Zero();
+  for (int a = 0; a < 3; ++a)
+    torque += force[a] * hd::point_jacobian_row(model, d, body, at, Vec3::Unit(a));
+  for (int k = 0; k < hd::kPhalangesPerFinger; ++k) {
+    const int j = hd::finger_body(finger, k);
+    q[j] += torque[j] / gains.stiffness[j];
+  }
+}
+
+// The touching pose q with the squeeze added: the thumb and the little finger each pushing
+// kGripForce toward the grip's axis at `grip`.
+JointVector squeezed(Hand hand, const hd::PanelVector& grip, JointVector q) {
+  const GripFrame g = grip_frame(rest_with_grip(grip));
+  const double thumb_side = hand == Hand::left ? 1.0 : -1.0;
+  const Vec3 inward = g.rotation * Vec3(0, -thumb_side, 0);  // from the thumb's side
+  press_with(hand_model(hand), kThumb, kGripForce * inward, q);
+  press_with(hand_model(hand), kLittle, -kGripForce * inward, q);
+  return q;
+}
+
+// The hand around the grip at `grip`, the tips `open` clear of its surface (0: on it).
 JointVector grasp_pose(Hand hand, const hd::PanelVector& grip, double open,
                        const JointVector& start) {
   const hd::PanelParameters& p = panel();
@@ -366,20 +399,21 @@ JointVector grasp_pose(Hand hand, const hd::PanelVector& grip, double open,
   // The wrist's position; the palm's turn (near flat, the posture's) is the fingers' choice.
   std::array<PointGoal, 3> goals;
   goals[0] = {hd::kPalm, Vec3::Zero(), in_ccs(wrist), 1.0};
-  const auto tip = [&](int finger, double station, double side, double squeeze) {
-    const double d = p.grip_radius + fingertip_radius(finger) - squeeze + open;
+  const auto tip = [&](int finger, double side) {
+    const double d = p.grip_radius + fingertip_radius(finger) + open;
     return PointGoal{fingertip_body(finger), fingertip_in_body(finger),
-                     in_ccs(Vec3(station, side * d, 0.0)), 1.0};
+                     in_ccs(Vec3(kTipStation, side * d, 0.0)), 1.0};
   };
-  goals[1] = tip(kThumb, kThumbStation, thumb_side, kThumbSqueeze);
-  goals[2] = tip(kLittle, kLittleStation, -thumb_side, kLittleSqueeze);
+  goals[1] = tip(kThumb, thumb_side);
+  goals[2] = tip(kLittle, -thumb_side);
   const IkResult r = solve_ik(hand_model(hand), goals, grasp_posture(), start);
   if (!r.converged) fail("cannot grasp the joystick (" + std::to_string(1e3 * r.error) + " mm)");
   return r.q;
 }
 
 // The holding hand carried rigidly with the grip from its rest to `grip`: points of the palm
-// and the two pinching tips, moved by the grip's motion, solved from the hand's pose.
+// and the two touching tips (`grasp`, without the squeeze), moved by the grip's motion, solved
+// from the hand's pose; then squeezing again across the moved grip.
 JointVector carried(Hand hand, const JointVector& grasp, const hd::PanelVector& grip,
                     const JointVector& start) {
   const hd::HandModel& model = hand_model(hand);
@@ -402,7 +436,7 @@ JointVector carried(Hand hand, const JointVector& grasp, const hd::PanelVector& 
   }
   const IkResult r = solve_ik(model, goals, grasp, start);
   if (!r.converged) fail("cannot follow the grip (" + std::to_string(1e3 * r.error) + " mm)");
-  return r.q;
+  return squeezed(hand, grip, r.q);
 }
 
 }  // namespace
@@ -515,7 +549,7 @@ double gesture_duration(const Gesture& g) {
     case GestureKind::flip:
       return kReachSeconds + kFlipSeconds + kWithdrawSeconds;
     case GestureKind::grasp:
-      return kReachSeconds + kCloseSeconds;
+      return kReachSeconds + kCloseSeconds + kSqueezeSeconds;
     case GestureKind::deflect:
       return g.duration;
     case GestureKind::release:
@@ -580,9 +614,13 @@ double plan_gesture(const Gesture& g, HandState& s, std::vector<HandMove>& moves
       // Over the open pinch from above, down around the grip, closed.
       const JointVector open = grasp_pose(g.hand, s.grip, kGraspOpen, grasp_posture());
       reach_pose(chain, g.hand, s, open);
-      chain.to(grasp_pose(g.hand, s.grip, 0.0, open), kCloseSeconds);
+      // The tips come to rest on the grip, then the squeeze rises, equal on both sides, so
+      // that neither finger strikes the grip first.
+      const JointVector touching = grasp_pose(g.hand, s.grip, 0.0, open);
+      chain.to(touching, kCloseSeconds);
+      chain.to(squeezed(g.hand, s.grip, touching), kSqueezeSeconds);
       s.holding = true;
-      s.grasp = s.q;
+      s.grasp = touching;
       s.grip.setZero();
       break;
     }
@@ -608,8 +646,9 @@ double plan_gesture(const Gesture& g, HandState& s, std::vector<HandMove>& moves
     case GestureKind::release: {
       if (s.holding) {
         // Open the pinch where the grip is now, and let the grip spring back.
-        const JointVector open = grasp_pose(g.hand, s.grip, kGraspOpen, s.q);
-        chain.to(open, 0.3);
+        const JointVector touching = grasp_pose(g.hand, s.grip, 0.0, s.q);
+        chain.to(touching, kEaseSeconds);
+        chain.to(grasp_pose(g.hand, s.grip, kGraspOpen, touching), 0.3 - kEaseSeconds);
         s.holding = false;
         s.grip.setZero();
       } else {

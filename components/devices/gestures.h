@@ -99,17 +99,23 @@ inline constexpr double kPushSeconds = 0.3;      // press: in, and again out
 inline constexpr double kHoldSeconds = 0.3;      // press: default hold
 inline constexpr double kFlipSeconds = 0.5;      // flip: through the lever
 inline constexpr double kWithdrawSeconds = 0.3;  // flip: up and clear
-inline constexpr double kCloseSeconds = 0.4;     // grasp: the pinch closes
+inline constexpr double kCloseSeconds = 0.3;     // grasp: the tips come onto the grip
+inline constexpr double kSqueezeSeconds = 0.3;   // grasp: the squeeze rises
 inline constexpr double kDeflectSeconds = 0.5;   // deflect: default
-inline constexpr double kReleaseSeconds = 1.2;   // open 0.3, rise 0.3, to the neutral pose 0.6
+inline constexpr double kEaseSeconds = 0.2;      // release: the squeeze falls (then open 0.1)
+inline constexpr double kReleaseSeconds = 1.2;   // ease and open 0.3, rise 0.3, to neutral 0.6
 // push: reach 0.8, in kPushSeconds, the hold, out kPushSeconds, up kWithdrawSeconds.
+
+// How hard a grasp squeezes the grip: the force of each of the thumb and the little finger
+// toward the grip's axis (gestures.cpp, squeezed()).
+inline constexpr double kGripForce = 10.0;  // N
 
 // Where a hand is between gestures: its last key pose and what it holds.
 struct HandState {
   hand_dynamics::JointVector q = hand_dynamics::JointVector::Zero();
   bool holding = false;
-  // While holding: the pinch pose with the grip at rest, and the commanded grip coordinates
-  // (kJoyX .. kJoyRot of hand_dynamics::PanelVector).
+  // While holding: the pose touching the grip at rest (without the squeeze), and the commanded
+  // grip coordinates (kJoyX .. kJoyRot of hand_dynamics::PanelVector).
   hand_dynamics::JointVector grasp = hand_dynamics::JointVector::Zero();
   hand_dynamics::PanelVector grip = hand_dynamics::PanelVector::Zero();
 };

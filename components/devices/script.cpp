@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstring>
 #include <memory>
+#include <numbers>
 
 #include "gestures.h"
 #include "hand_parameters.h"
@@ -79,6 +80,9 @@ bool looks_like_coordinate(std::string_view name) {
   return name.find('[') != std::string_view::npos || name.starts_with("left.") ||
          name.starts_with("right.");
 }
+
+constexpr std::array<std::string_view, kHeadAngles> kHeadAngleNames{"head.yaw", "head.pitch",
+                                                                    "head.roll"};
 
 enum class CoordinateParse { ok, unknown, out_of_range, rate };
 
@@ -155,13 +159,44 @@ ScriptEvent parse_event(const std::vector<std::string_view>& fields, double time
     used = 5;
   } else if (fields.size() > 3 && fields[3] == "over") {
     fail(source_name, line_no,
-         "'over' goes with a hand coordinate (left.qd[K], right.qd[K]); " + name +
+         "'over' goes with a hand coordinate (left.qd[K], right.qd[K]) or a head angle; " + name +
              " takes 'for DURATION'");
   }
   if (fields.size() > used) {
     fail(source_name, line_no, "trailing garbage " + quoted(fields[used]));
   }
   return ev;
+}
+
+// The rest of a move's line: VALUE [over DURATION].
+void parse_value_over(const std::vector<std::string_view>& fields, std::string_view written,
+                      std::string_view source_name, int line_no, double& to, double& duration) {
+  const std::string name(written);
+  if (fields.size() < 3) {
+    fail(source_name, line_no,
+         "missing value for " + name + " (expected TIME " + name + " VALUE [over DURATION])");
+  }
+  if (!parse_number(fields[2], to)) {
+    fail(source_name, line_no, "bad number " + quoted(fields[2]) + " for value of " + name);
+  }
+  std::size_t used = 3;
+  if (fields.size() > 3 && fields[3] == "over") {
+    if (fields.size() < 5) fail(source_name, line_no, "missing duration after 'over'");
+    if (!parse_number(fields[4], duration)) {
+      fail(source_name, line_no, "bad number " + quoted(fields[4]) + " for duration");
+    }
+    if (duration < 0) {
+      fail(source_name, line_no,
+           "duration must be non-negative (0 jumps), got " + number_text(duration));
+    }
+    used = 5;
+  } else if (fields.size() > 3 && fields[3] == "for") {
+    fail(source_name, line_no,
+         "'for' goes with a panel reading; " + name + " moves with 'over DURATION'");
+  }
+  if (fields.size() > used) {
+    fail(source_name, line_no, "trailing garbage " + quoted(fields[used]));
+  }
 }
 
 // A hand move: TIME SIDE.qd[K] VALUE [over DURATION].
@@ -188,37 +223,32 @@ HandMove parse_move(const std::vector<std::string_view>& fields, double time,
     case CoordinateParse::unknown:
       fail(source_name, line_no, "unknown coordinate " + quoted(written) + " " + kCoordinates);
   }
-  const std::string name(written);
-  if (fields.size() < 3) {
+  parse_value_over(fields, written, source_name, line_no, m.to, m.duration);
+  return m;
+}
+
+// A head move: TIME head.ANGLE VALUE [over DURATION].
+HeadMove parse_head_move(const std::vector<std::string_view>& fields, double time,
+                         std::string_view source_name, int line_no) {
+  HeadMove m;
+  m.line = line_no;
+  m.time = time;
+  if (!parse_head_angle(fields[1], m.axis)) {
     fail(source_name, line_no,
-         "missing value for " + name + " (expected TIME " + name + " VALUE [over DURATION])");
+         "unknown head angle " + quoted(fields[1]) + " (valid: head.yaw, head.pitch, head.roll)");
   }
-  if (!parse_number(fields[2], m.to)) {
-    fail(source_name, line_no, "bad number " + quoted(fields[2]) + " for value of " + name);
-  }
-  std::size_t used = 3;
-  if (fields.size() > 3 && fields[3] == "over") {
-    if (fields.size() < 5) fail(source_name, line_no, "missing duration after 'over'");
-    if (!parse_number(fields[4], m.duration)) {
-      fail(source_name, line_no, "bad number " + quoted(fields[4]) + " for duration");
-    }
-    if (m.duration < 0) {
-      fail(source_name, line_no,
-           "duration must be non-negative (0 jumps), got " + number_text(m.duration));
-    }
-    used = 5;
-  } else if (fields.size() > 3 && fields[3] == "for") {
+  parse_value_over(fields, fields[1], source_name, line_no, m.to, m.duration);
+  if (std::abs(m.to) > std::numbers::pi) {
     fail(source_name, line_no,
-         "'for' goes with a panel reading; " + name + " moves with 'over DURATION'");
-  }
-  if (fields.size() > used) {
-    fail(source_name, line_no, "trailing garbage " + quoted(fields[used]));
+         "value " + number_text(m.to) + " for " + std::string(fields[1]) +
+             " out of range [-pi, pi] rad");
   }
   return m;
 }
 
 // How far along a move is at t: 0 before it, 1 from its end on (at once for a jump).
-double progress(const HandMove& m, double t) {
+template <class Move>
+double progress(const Move& m, double t) {
   if (t < m.time) return 0.0;
   if (!(m.duration > 0) || t >= m.time + m.duration) return 1.0;
   return (t - m.time) / m.duration;
@@ -234,7 +264,8 @@ double shape_rate(HandProfile profile, double u) {
   return 30.0 * u * u * (1.0 + u * (-2.0 + u));
 }
 
-double position_at(const HandMove& m, double t) {
+template <class Move>
+double position_at(const Move& m, double t) {
   const double s = progress(m, t);
   // The end exactly, not from + (to - from), which may miss it by a rounding.
   return s >= 1.0 ? m.to : m.from + shape(m.profile, s) * (m.to - m.from);
@@ -376,6 +407,14 @@ void sort_and_chain(Script& script) {
     m.from = before != nullptr ? position_at(*before, m.time) : hand_rest(m.hand, m.coordinate);
     before = &m;
   }
+  std::stable_sort(script.head_moves.begin(), script.head_moves.end(),
+                   [](const HeadMove& a, const HeadMove& b) { return a.time < b.time; });
+  std::array<const HeadMove*, kHeadAngles> head_before{};
+  for (HeadMove& m : script.head_moves) {
+    const HeadMove*& before = head_before[static_cast<std::size_t>(m.axis)];
+    m.from = before != nullptr ? position_at(*before, m.time) : 0.0;
+    before = &m;
+  }
 }
 
 // Expands the gestures, in time order, into moves: each from the hand's targets at its time
@@ -388,7 +427,9 @@ void expand_gestures(Script& script, std::vector<Gesture>& gestures, std::string
   std::array<int, kHands> busy_line{0, 0};
   for (const Gesture& g : gestures) {
     const auto h = static_cast<std::size_t>(g.hand);
-    if (g.time < busy_until[h]) {
+    // A nanosecond's grace: the end is a sum of decimal durations, which may round up past
+    // the time a user wrote as their sum (14 + 0.8 + 0.3 + 0.3 > 15.4).
+    if (g.time < busy_until[h] - 1e-9) {
       fail(source_name, g.line,
            "gesture starts at " + number_text(g.time) + " s, before the " +
                std::string(g.hand == Hand::left ? "left" : "right") + " hand's gesture of line " +
@@ -469,6 +510,8 @@ Script parse_script(std::string_view text, std::string_view source_name) {
     }
     if (is_side(fields[1])) {
       gestures.push_back(parse_gesture(fields, time, source_name, line_no));
+    } else if (fields[1].starts_with("head.")) {
+      script.head_moves.push_back(parse_head_move(fields, time, source_name, line_no));
     } else if (looks_like_coordinate(fields[1])) {
       script.moves.push_back(parse_move(fields, time, source_name, line_no));
     } else {
@@ -523,6 +566,29 @@ HandTargets evaluate_hands(const Script& script, double t) {
                : 0.0;
   }
   return out;
+}
+
+std::array<double, kHeadAngles> evaluate_head(const Script& script, double t) {
+  std::array<double, kHeadAngles> out{};
+  for (const HeadMove& m : script.head_moves) {
+    if (m.time > t) break;
+    out[static_cast<std::size_t>(m.axis)] = position_at(m, t);
+  }
+  return out;
+}
+
+std::string_view head_angle_name(int axis) {
+  if (axis < 0 || axis >= kHeadAngles) return "?";
+  return kHeadAngleNames[static_cast<std::size_t>(axis)];
+}
+
+bool parse_head_angle(std::string_view name, int& axis) {
+  for (int i = 0; i < kHeadAngles; ++i)
+    if (kHeadAngleNames[static_cast<std::size_t>(i)] == name) {
+      axis = i;
+      return true;
+    }
+  return false;
 }
 
 }  // namespace lifeline::devices

@@ -22,6 +22,16 @@
 // "over", is a jump. The rate qd_dot[K] is the move's slope while it lasts and 0 otherwise.
 // Every target starts at hand_rest(), so a connected hand holds still until it is moved.
 //
+// The head turns the same way, for the trainee's view (camera_rig, stereo_render):
+//
+//   # time [s]   angle         value [rad]   [over DURATION [s]]
+//   11.0         head.pitch    -0.9          over 0.8     # look down at the hand controller
+//
+// head.yaw, head.pitch, head.roll of ICD.md, relative to the torso (R = Rz(yaw) Ry(pitch)
+// Rx(roll), x forward, z toward the feet: a negative pitch looks down), each within [-pi, pi].
+// A head move is minimum-jerk (below), as a head turns; it chains as a hand move does, and the
+// head starts looking straight ahead (all 0).
+//
 // Gestures move a whole hand (all 21 targets) by inverse kinematics on the hand model
 // (gestures.h), in minimum-jerk segments that start and end at rest:
 //
@@ -37,19 +47,20 @@
 // Their durations: reach 0.8 s (the index fingertip rises to a safe height above the panel,
 // goes over, comes down 1 cm in front of the element); press 1.4 s plus the hold (reach, in
 // past the cap's travel 0.3 s, hold, default 0.3 s, out 0.3 s); flip 1.6 s (reach behind the
-// lever's tip, through it past the detent 0.5 s, up 0.3 s); grasp 1.2 s (reach over the grip,
-// down around it and pinch it between index and thumb 0.4 s); deflect "over D", default 0.5 s
-// (the held grip carried to the axis' value, 0 back to neutral, the other axes kept); release
-// 1.2 s (open, rise, back to hand_rest()); push 1.7 s plus the hold (the index fingertip,
-// pointing down, reaches 1 cm behind the grip: for joy.x + on the -x side of its rear end, for
-// - in front of its front end, for joy.y on its side below the AAH cap; in 0.3 s, pushing it
-// along the axis past its full travel; hold, "for D", default 0.3 s; out 0.3 s; up 0.3 s, the
-// grip springing back to neutral). Each gesture starts where the hand's targets are at
-// its time, so gestures chain; a gesture of a hand must not start before that hand's previous
-// gesture has ended, deflect needs a grasp before it, and reach, press, flip, grasp and push need
-// the hand free (released). Played through hand_dynamics' hands, grasp and deflect do not yet
-// hold the grip (the pinch's fingers pass through it; tests/devices/gestures_test.cpp keeps
-// their test disabled): a drill that deflects the joystick uses push.
+// lever's tip, through it past the detent 0.5 s, up 0.3 s); grasp 1.4 s (reach over the grip
+// with the palm flat above it, down with the thumb and the little finger either side of it,
+// onto its sides 0.3 s, squeeze 0.3 s: each then pushes 10 N toward its axis); deflect
+// "over D", default 0.5 s (the held grip carried to the axis' value, 0 back to neutral, the
+// other axes kept); release 1.2 s (ease the squeeze and open 0.3 s, rise 0.3 s, back to
+// hand_rest() 0.6 s); push 1.7 s plus the hold (the index fingertip, pointing down, reaches
+// 1 cm behind the grip: for joy.x + on the -x side of its rear end, for - in front of its
+// front end, for joy.y on its side below the AAH cap; in 0.3 s, pushing it along the axis past
+// its full travel; hold, "for D", default 0.3 s; out 0.3 s; up 0.3 s, the grip springing back
+// to neutral). Each gesture starts where the hand's targets are at its time, so gestures
+// chain; a gesture of a hand must not start before that hand's previous gesture has ended,
+// deflect needs a grasp before it, and reach, press, flip, grasp and push need the hand free
+// (released). Played through hand_dynamics' hands, a grasped axis goes past 0.75 of its travel
+// on all eight deflections with the others under 0.5 (tests/devices/gestures_test.cpp).
 #pragma once
 
 #include <array>
@@ -116,9 +127,22 @@ struct HandMove {
   HandProfile profile = HandProfile::linear;
 };
 
+// A turn of the head: head.yaw (axis 0), head.pitch (1) or head.roll (2).
+inline constexpr int kHeadAngles = 3;
+struct HeadMove {
+  double time = 0;  // s
+  int axis = 0;
+  double from = 0;      // where the angle is at `time` (parse_script fills it in)
+  double to = 0;        // rad
+  double duration = 0;  // s; 0 = jump
+  int line = 0;
+  HandProfile profile = HandProfile::minimum_jerk;
+};
+
 struct Script {
-  std::vector<ScriptEvent> events;  // in time order (stable for equal times)
-  std::vector<HandMove> moves;      // in time order (stable for equal times)
+  std::vector<ScriptEvent> events;   // in time order (stable for equal times)
+  std::vector<HandMove> moves;       // in time order (stable for equal times)
+  std::vector<HeadMove> head_moves;  // in time order (stable for equal times)
 };
 
 // Thrown with "SOURCE:LINE: message" (SOURCE is the file name or label given).
@@ -142,5 +166,12 @@ struct HandTargets {
 // The hand targets at time t, also a pure function of t. Wants script.moves in time order
 // with `from` filled in (as parse_script leaves them). Allocates nothing.
 HandTargets evaluate_hands(const Script& script, double t);
+
+// The head's angles (yaw, pitch, roll) at time t, rad. Allocates nothing.
+std::array<double, kHeadAngles> evaluate_head(const Script& script, double t);
+
+// The ICD name of a head angle ("head.pitch"), and the reverse lookup (false if unknown).
+std::string_view head_angle_name(int axis);
+bool parse_head_angle(std::string_view name, int& axis);
 
 }  // namespace lifeline::devices

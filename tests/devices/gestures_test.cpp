@@ -189,7 +189,7 @@ TEST(GestureScript, DurationsAreAsDocumented) {
   g.kind = dv::GestureKind::reach;
   EXPECT_DOUBLE_EQ(dv::gesture_duration(g), 0.8);
   g.kind = dv::GestureKind::grasp;
-  EXPECT_DOUBLE_EQ(dv::gesture_duration(g), 1.2);
+  EXPECT_DOUBLE_EQ(dv::gesture_duration(g), 1.4);
   g.kind = dv::GestureKind::release;
   EXPECT_DOUBLE_EQ(dv::gesture_duration(g), 1.2);
   g.kind = dv::GestureKind::push;
@@ -330,52 +330,80 @@ struct Deflection {
 };
 
 class GraspAndDeflect : public ::testing::TestWithParam<Deflection> {};
-class GraspAndDeflectNotYet : public GraspAndDeflect {};
 
-// Grasp 0.2-1.4, deflect 1.6-2.1, held to 2.4, back 2.4-2.9, release 3.0-4.2: the palm flat
-// over the grip, the thumb and the little finger closed on its sides.
-void take_the_axis_over_and_back(const Deflection& d) {
+// Grasp 0.2-1.6, deflect 1.6-2.1, held to 2.4, back 2.4-2.9, release 3.0-4.2: the palm flat
+// over the grip, the thumb and the little finger squeezing its sides. The grip is carried only
+// by the fingers' contact forces and their friction, so the axis must go well past the panel
+// logic's 0.5 (three quarters of its travel) while every other axis stays under 0.5.
+TEST_P(GraspAndDeflect, TakesTheAxisOverAndReturns) {
+  const Deflection& d = GetParam();
   const std::string text = "0.2 right grasp joystick\n1.6 right deflect " + std::string(d.axis) +
                            " " + std::to_string(d.value) + "\n2.4 right deflect " + d.axis +
                            " 0\n3.0 right release\n";
   const Played run = play(text, 4.8);
   report((std::string("deflect ") + d.axis + (d.value > 0 ? " +" : " -")).c_str(), run);
   if (d.value > 0)
-    EXPECT_GT(run.max(d.reading, 2.1, 2.4), 0.5);
+    EXPECT_GT(run.min(d.reading, 2.1, 2.4), 0.75);
   else
-    EXPECT_LT(run.min(d.reading, 2.1, 2.4), -0.5);
+    EXPECT_LT(run.max(d.reading, 2.1, 2.4), -0.75);
   EXPECT_NEAR(run.at(4.8).*d.reading, 0.0, 0.05);
   expect_untouched(run, {d.reading});
   EXPECT_LT(run.deepest, kMaxPenetration);
 }
 
-TEST_P(GraspAndDeflect, TakesTheAxisOverAndReturns) {
-  take_the_axis_over_and_back(GetParam());
-}
-
-// Not yet met, so disabled (run with --gtest_also_run_disabled_tests): joy.y - knocks joy.x
-// to about -0.56 and joy.z - takes joy.z and joy.rot past -0.5 the other way.
-TEST_P(GraspAndDeflectNotYet, DISABLED_TakesTheAxisOverAndReturns) {
-  take_the_axis_over_and_back(GetParam());
+// The squeeze is a force: held at rest, the thumb's and the little finger's tips each press
+// the grip with about kGripForce (the normal impulses of the contact rows, per step), and
+// with nearly the same force, which is why closing the hand leaves the grip where it is.
+TEST(GraspAndHold, SqueezesWithEqualForcesOfTheSetSize) {
+  const dv::Script script = dv::parse_script("0.2 right grasp joystick\n", "hold.txt");
+  static const hd::SceneModel model;
+  hd::SceneData data;
+  const auto targets = [&](double time) {
+    const dv::HandTargets h = dv::evaluate_hands(script, time);
+    for (int k = 0; k < hd::kDof; ++k) {
+      data.q_desired[1][k] = h.qd[1][k];
+      data.qd_desired[1][k] = h.qd_dot[1][k];
+      data.q_desired[0][k] = h.qd[0][k];
+    }
+  };
+  targets(0.0);
+  hd::reset(model, data);
+  const int thumb = 2 + hd::kPhalangesPerFinger * 0 + 2;   // the distal capsules (scene.h)
+  const int little = 2 + hd::kPhalangesPerFinger * 4 + 2;  //   of thumb and little finger
+  double force[2] = {0, 0};
+  int samples = 0;
+  for (int k = 1; k <= 2500; ++k) {
+    targets(k * model.settings.dt);
+    hd::step(model, data);
+    if (k <= 2000) continue;  // the grasp ends at 1.6 s; held still from 2.0 s
+    for (int r = 0; r < data.rows; ++r) {
+      const hd::RowKey& key = data.row_key[r];
+      if (key.kind != 0 || key.hand != 1 || key.b != hd::kGrip || key.c >= 100) continue;
+      if (key.a == thumb) force[0] += data.impulse[r] / model.settings.dt;
+      if (key.a == little) force[1] += data.impulse[r] / model.settings.dt;
+    }
+    ++samples;
+  }
+  force[0] /= samples;
+  force[1] /= samples;
+  std::printf("held: thumb %.2f N, little finger %.2f N (set %.1f N)\n", force[0], force[1],
+              dv::kGripForce);
+  for (const double f : force) EXPECT_NEAR(f, dv::kGripForce, 0.25 * dv::kGripForce);
+  EXPECT_NEAR(force[0], force[1], 0.1 * dv::kGripForce);
 }
 
 std::string deflection_name(const ::testing::TestParamInfo<Deflection>& p) {
   return std::string(p.param.axis).substr(4) + (p.param.value > 0 ? "_plus" : "_minus");
 }
 
-INSTANTIATE_TEST_SUITE_P(Axes, GraspAndDeflect,
-                         ::testing::Values(Deflection{"joy.x", 1, &R::joy_x},
-                                           Deflection{"joy.x", -1, &R::joy_x},
-                                           Deflection{"joy.y", 1, &R::joy_y},
-                                           Deflection{"joy.z", 1, &R::joy_z},
-                                           Deflection{"joy.rot", 1, &R::joy_rot},
-                                           Deflection{"joy.rot", -1, &R::joy_rot}),
-                         deflection_name);
-
-INSTANTIATE_TEST_SUITE_P(Axes, GraspAndDeflectNotYet,
-                         ::testing::Values(Deflection{"joy.y", -1, &R::joy_y},
-                                           Deflection{"joy.z", -1, &R::joy_z}),
-                         deflection_name);
+INSTANTIATE_TEST_SUITE_P(
+    Axes, GraspAndDeflect,
+    ::testing::Values(Deflection{"joy.x", 1, &R::joy_x}, Deflection{"joy.x", -1, &R::joy_x},
+                      Deflection{"joy.y", 1, &R::joy_y}, Deflection{"joy.y", -1, &R::joy_y},
+                      Deflection{"joy.z", 1, &R::joy_z}, Deflection{"joy.z", -1, &R::joy_z},
+                      Deflection{"joy.rot", 1, &R::joy_rot},
+                      Deflection{"joy.rot", -1, &R::joy_rot}),
+    deflection_name);
 
 struct PushCase {
   const char* axis;

@@ -435,7 +435,8 @@ TEST(HandMoves, Errors) {
   EXPECT_EQ(error_of("1 right.qd[3] 0.3 for 1\n"),
             "drill.txt:1: 'for' goes with a panel reading; right.qd[3] moves with 'over DURATION'");
   EXPECT_EQ(error_of("1 aah_button 1 over 1\n"),
-            "drill.txt:1: 'over' goes with a hand coordinate (left.qd[K], right.qd[K]); "
+            "drill.txt:1: 'over' goes with a hand coordinate (left.qd[K], right.qd[K]) or a head "
+            "angle; "
             "aah_button takes 'for DURATION'");
   EXPECT_EQ(error_of("1 right.qd[3] 0.3 over 1 now\n"), "drill.txt:1: trailing garbage 'now'");
   EXPECT_EQ(error_of("1 right.qd[3] 0.3 slowly\n"), "drill.txt:1: trailing garbage 'slowly'");
@@ -568,6 +569,60 @@ TEST(HandMoves, EvaluationAllocatesNothing) {
     const dv::PanelReadings r = dv::evaluate(s, t);
     sum += h.qd[1][0] + h.qd_dot[0][20] + r[6];
   }
+  EXPECT_EQ(lifeline::testing::allocation_count(), before);
+  EXPECT_TRUE(std::isfinite(sum));
+}
+
+// ---- Head moves ---------------------------------------------------------------------------
+
+TEST(HeadMoves, MinimumJerkTurnMatchesTheClosedFormAndChains) {
+  const dv::Script s = dv::parse_script(
+      "# look down at the controller, then back up part way through\n"
+      "1.0 head.pitch -0.9 over 0.8\n"
+      "0.5 head.yaw 0.2\n"
+      "2.0 head.pitch 0 over 1.0\n"
+      "2.5 head.pitch 0.1 over 0.5\n",
+      "h.txt");
+  ASSERT_EQ(s.head_moves.size(), 4u);
+  EXPECT_EQ(s.head_moves[0].line, 3);  // sorted by time: the yaw first
+  const auto head = [&](double t) { return dv::evaluate_head(s, t); };
+  EXPECT_EQ(head(0.49)[0], 0.0);  // the head starts straight ahead
+  EXPECT_EQ(head(0.5)[0], 0.2);   // no "over": a jump
+  EXPECT_EQ(head(0.99)[1], 0.0);
+  // s(u) = 10 u^3 - 15 u^4 + 6 u^5 of the elapsed fraction u.
+  for (const double u : {0.1, 0.25, 0.5, 0.8}) {
+    const double shape = u * u * u * (10 - 15 * u + 6 * u * u);
+    EXPECT_NEAR(head(1.0 + 0.8 * u)[1], -0.9 * shape, 1e-15) << u;
+  }
+  EXPECT_EQ(head(1.8)[1], -0.9);
+  // The third move starts where the second left off, the fourth part way along the third.
+  EXPECT_EQ(s.head_moves[2].from, -0.9);
+  const double u = 0.5;
+  const double halfway = -0.9 + (0.0 + 0.9) * (u * u * u * (10 - 15 * u + 6 * u * u));
+  EXPECT_NEAR(s.head_moves[3].from, halfway, 1e-15);
+  EXPECT_EQ(head(3.0)[1], 0.1);
+  EXPECT_EQ(head(9.0)[2], 0.0);  // roll never moved
+}
+
+TEST(HeadMoves, Errors) {
+  EXPECT_EQ(error_of("1 head.tilt 0.1\n"),
+            "drill.txt:1: unknown head angle 'head.tilt' (valid: head.yaw, head.pitch, head.roll)");
+  EXPECT_EQ(error_of("1 head.yaw 4 over 1\n"),
+            "drill.txt:1: value 4 for head.yaw out of range [-pi, pi] rad");
+  EXPECT_EQ(error_of("1 head.pitch -0.5 for 1\n"),
+            "drill.txt:1: 'for' goes with a panel reading; head.pitch moves with 'over DURATION'");
+  EXPECT_EQ(error_of("\n1 head.roll\n"),
+            "drill.txt:2: missing value for head.roll (expected TIME head.roll VALUE [over "
+            "DURATION])");
+  EXPECT_EQ(error_of("1 head.roll 0.1 over -1\n"),
+            "drill.txt:1: duration must be non-negative (0 jumps), got -1");
+}
+
+TEST(HeadMoves, EvaluationAllocatesNothing) {
+  const dv::Script s = dv::parse_script("0.1 head.pitch -0.9 over 0.5\n0.3 head.yaw 1\n", "x");
+  double sum = 0;
+  const long before = lifeline::testing::allocation_count();
+  for (int k = 0; k < 1000; ++k) sum += dv::evaluate_head(s, 1e-3 * k)[1];
   EXPECT_EQ(lifeline::testing::allocation_count(), before);
   EXPECT_TRUE(std::isfinite(sum));
 }

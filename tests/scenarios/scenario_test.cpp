@@ -826,7 +826,8 @@ TEST_F(ScenarioTest, DrillMoveEvents) {
 
 TEST_F(ScenarioTest, DrillMoveErrors) {
   const std::string coordinates =
-      "expected a hand coordinate left.qd[K] or right.qd[K] (K = 1..21)";
+      "expected a hand coordinate left.qd[K] or right.qd[K] (K = 1..21) or a head angle "
+      "head.yaw, head.pitch or head.roll";
   struct Case {
     std::string event;  // line 10
     int column;
@@ -836,8 +837,12 @@ TEST_F(ScenarioTest, DrillMoveErrors) {
       {"{at: 1, move: pwr_switch, to: 1}", 21, "move", coordinates + ", got 'pwr_switch'"},
       {"{at: 1, move: '', to: 1}", 21, "move", "the reading cannot be empty"},
       {"{at: 1, set: 'right.qd[1]', to: 0.3}", 20, "set",
-       "a hand coordinate changes by 'move' (with 'to', and 'over' for a ramp), got 'right.qd[1]'"},
-      {"{at: 1, press: 'left.qd[7]', for: 1}", 22, "press", "a hand coordinate changes by 'move'"},
+       "a hand coordinate or a head angle changes by 'move' (with 'to', and 'over' for a ramp), "
+       "got 'right.qd[1]'"},
+      {"{at: 1, press: 'left.qd[7]', for: 1}", 22, "press",
+       "a hand coordinate or a head angle changes by 'move'"},
+      {"{at: 1, set: head.pitch, to: -0.5}", 20, "set",
+       "a hand coordinate or a head angle changes by 'move'"},
       {"{at: 1, set: pwr_switch, to: 1, over: 2}", 39, "over", "'over' goes with 'move'"},
       {"{at: 1, press: aah_button, for: 1, over: 2}", 42, "over", "'over' goes with 'move'"},
       {"{at: 1, move: 'right.qd[1]', to: 0.3, for: 2}", 45, "for",
