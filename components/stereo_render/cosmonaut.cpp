@@ -11,7 +11,7 @@ namespace {
 
 constexpr float kTwoPi = 2.0f * std::numbers::pi_v<float>;
 
-const Vec3f kSuitWhite(0.9f, 0.9f, 0.88f);
+const Vec3f kSuitWhite = kSuitColor;
 const Vec3f kJointGrey(0.6f, 0.6f, 0.6f);
 const Vec3f kJetpackGrey(0.5f, 0.5f, 0.52f);
 const Vec3f kNozzleDark(0.15f, 0.15f, 0.16f);
@@ -27,6 +27,10 @@ const Vec3f kTorsoHalf(0.15f, 0.22f, 0.19f);
 constexpr float kTorsoRounding = 0.06f;
 const Vec3f kEyePoint(0.10f, 0.0f, -0.45f);
 const Vec3f kChestOrigin(0.07f, 0.0f, -0.15f);
+// The shoulder bearings (LCS) and the shoulder joints just outside them; the elbow's pole.
+constexpr float kBearingX = -0.08f, kBearingY = 0.2375f, kBearingZ = -0.19f;
+constexpr double kShoulderY = 0.27;
+const Eigen::Vector3d kElbowPole(-0.3, 0.5, 1.0);  // right arm; the left mirrors y
 
 // SAFER: the propulsion module under the backpack and a tower on each side of it, 25 cm deep,
 // 66 cm across the towers, the towers 53 cm tall and centred on the centre of mass in z.
@@ -187,8 +191,8 @@ std::vector<CosmonautPart> suit_and_jetpack_parts(int segments) {
   {
     Mesh m;
     for (float y : {-1.0f, 1.0f})
-      m.append(
-          disc(Vec3f(-0.08f, y * 0.2375f, -0.19f), Vec3f::UnitY(), 0.075f, 0.035f, n, kJointGrey));
+      m.append(disc(Vec3f(kBearingX, y * kBearingY, kBearingZ), Vec3f::UnitY(), 0.075f, 0.035f, n,
+                    kJointGrey));
     parts.push_back({"shoulder_bearings", std::move(m)});
   }
   // An oval bearing: the waist is wider than deep.
@@ -243,6 +247,29 @@ Mesh build_suit_and_jetpack(int segments) {
   Mesh all;
   for (const CosmonautPart& p : suit_and_jetpack_parts(segments)) all.append(p.mesh);
   return all;
+}
+
+ArmPose arm_pose(bool right, const Eigen::Vector3d& wrist) {
+  using V = Eigen::Vector3d;
+  const double side = right ? 1.0 : -1.0;
+  const V shoulder = V(kBearingX, side * kShoulderY, kBearingZ) - kChestOrigin.cast<double>();
+  const V pole = V(kElbowPole.x(), side * kElbowPole.y(), kElbowPole.z()).normalized();
+  const double l1 = kUpperArmLength, l2 = kForearmLength;
+  V to_wrist = wrist - shoulder;
+  double d = to_wrist.norm();
+  const V u = d > 1e-9 ? V(to_wrist / d) : pole;
+  // Within [|l1 - l2|, l1 + l2] a triangle exists; outside it the arm points at the wrist.
+  d = std::clamp(d, std::abs(l1 - l2) + 1e-6, l1 + l2 - 1e-6);
+  const double along = (l1 * l1 - l2 * l2 + d * d) / (2 * d);
+  const double across = std::sqrt(std::max(0.0, l1 * l1 - along * along));
+  V v = pole - pole.dot(u) * u;  // the pole's part across the shoulder-wrist line
+  if (v.norm() < 1e-9) v = u.unitOrthogonal();
+  v.normalize();
+  const V elbow = shoulder + along * u + across * v;
+  // The cuff: the forearm's rounded end just reaches the wrist, so it does not cover the palm.
+  const V forearm = (shoulder + d * u - elbow).normalized();
+  const V cuff = elbow + (l2 - kForearmRadius) * forearm;
+  return {shoulder, elbow, cuff};
 }
 
 Vec3f eye_point() {

@@ -38,6 +38,20 @@ Vec3f eye_point();
 // front face, 12 cm below the shoulders' top. CCS's axes are LCS's.
 Vec3f chest_origin();
 
+// The suit's arms, posed to reach the gloves: the upper arm from the shoulder joint (just
+// outside the shoulder bearing) to the elbow, the forearm from the elbow toward the wrist,
+// ending at its cuff. The elbow comes from two-bone inverse kinematics: of the circle of
+// elbows that join the two lengths, the one nearest the pole (down, outward and back, as a
+// relaxed arm hangs); a wrist out of reach straightens the arm toward it. CCS, m.
+inline const Vec3f kSuitColor(0.9f, 0.9f, 0.88f);  // the suit's white
+inline constexpr double kUpperArmLength = 0.30, kForearmLength = 0.28;
+inline constexpr double kUpperArmRadius = 0.065, kForearmRadius = 0.055;
+struct ArmPose {
+  Eigen::Vector3d shoulder, elbow, cuff;  // cuff: the forearm's end, short of the wrist
+};
+// `right`: the right arm (+y); `wrist`: the hand's wrist centre r_h (ICD.md, CCS).
+ArmPose arm_pose(bool right, const Eigen::Vector3d& wrist);
+
 // A SAFER thruster in LCS: the centre of its nozzle's exit and the unit direction its jet goes;
 // the force on the body is -direction.
 struct Thruster {

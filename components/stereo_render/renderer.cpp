@@ -430,6 +430,29 @@ const std::vector<std::uint8_t>& StereoRenderer::render(const ViewState& s) {
     }
     glUseProgram(p.id);
     glBindVertexArray(g.static_vao);
+    auto capsule_shape = [&](const hand_dynamics::Capsule& c, const Vec3f& color) {
+      if (p.tint >= 0) glProgramUniform4f(p.id, p.tint, color.x(), color.y(), color.z(), 1);
+      const Eigen::Affine3d a = along(c.a.cast<float>(), c.b.cast<float>()).cast<double>();
+      Mat4d m = a.matrix();
+      m.topLeftCorner<3, 3>() *= Vec3d(c.radius, c.radius, (c.b - c.a).norm()).asDiagonal();
+      set_model(p, ccs * m);
+      draw(g.unit_cylinder, triangles_drawn_);
+      for (const Vec3d& end : {c.a, c.b}) {
+        Mat4d s4 = translation(end);
+        s4.topLeftCorner<3, 3>() *= c.radius;
+        set_model(p, ccs * s4);
+        draw(g.unit_sphere, triangles_drawn_);
+      }
+    };
+    if (settings_.cosmonaut && settings_.hands) {
+      // The suit's arms, to the gloves (cosmonaut.h).
+      for (int h = 0; h < 2; ++h) {
+        const ArmPose arm = arm_pose(h == 1, hand_q[h]->head<3>());
+        capsule_shape({arm.shoulder, arm.elbow, kUpperArmRadius}, kSuitColor);
+        capsule_shape({arm.elbow, arm.cuff, kForearmRadius}, kSuitColor);
+      }
+      if (p.tint >= 0) glProgramUniform4f(p.id, p.tint, 1, 1, 1, 1);
+    }
     if (settings_.panel) {
       auto box_shape = [&](const hand_dynamics::Box& b, const Vec3f& color) {
         Mat4d m = Mat4d::Identity();
@@ -438,20 +461,6 @@ const std::vector<std::uint8_t>& StereoRenderer::render(const ViewState& s) {
         set_model(p, ccs * m);
         if (p.tint >= 0) glProgramUniform4f(p.id, p.tint, color.x(), color.y(), color.z(), 1);
         draw(g.unit_box, triangles_drawn_);
-      };
-      auto capsule_shape = [&](const hand_dynamics::Capsule& c, const Vec3f& color) {
-        if (p.tint >= 0) glProgramUniform4f(p.id, p.tint, color.x(), color.y(), color.z(), 1);
-        const Eigen::Affine3d a = along(c.a.cast<float>(), c.b.cast<float>()).cast<double>();
-        Mat4d m = a.matrix();
-        m.topLeftCorner<3, 3>() *= Vec3d(c.radius, c.radius, (c.b - c.a).norm()).asDiagonal();
-        set_model(p, ccs * m);
-        draw(g.unit_cylinder, triangles_drawn_);
-        for (const Vec3d& end : {c.a, c.b}) {
-          Mat4d s4 = translation(end);
-          s4.topLeftCorner<3, 3>() *= c.radius;
-          set_model(p, ccs * s4);
-          draw(g.unit_sphere, triangles_drawn_);
-        }
       };
       box_shape(pose.box[hd::kHousing], Vec3f(0.35, 0.36, 0.38));
       capsule_shape(pose.capsule[hd::kPwrLever], Vec3f(0.85, 0.15, 0.1));

@@ -359,4 +359,44 @@ TEST(Thrusters, LevelsScaleWithTheCommandAndClipAtOne) {
   EXPECT_EQ(firing(both).size(), 5u);
 }
 
+// ---- The arms ----------------------------------------------------------------------------
+
+// Two-bone inverse kinematics against the triangle it solves: the bones keep their lengths,
+// the forearm points at the wrist and ends one forearm radius short of it, and the elbow is
+// on the pole's side (below the shoulder-wrist line, as a relaxed arm hangs).
+TEST(Arms, ReachTheWristWithBonesOfFixedLength) {
+  const Vec3d right_rest = hd::neutral_pose(hd::Side::right).head<3>();
+  const Vec3d grip = hd::safer_hand_controller().joy_pivot + Vec3d(-0.09, 0, -0.0445);
+  for (const Vec3d& wrist : {right_rest, grip, Vec3d(0.30, 0.25, -0.30), Vec3d(0.1, 0.05, 0.2)}) {
+    const sr::ArmPose a = sr::arm_pose(true, wrist);
+    EXPECT_NEAR((a.elbow - a.shoulder).norm(), sr::kUpperArmLength, 1e-9);
+    EXPECT_NEAR((wrist - a.elbow).norm(), sr::kForearmLength, 1e-9);
+    const Vec3d forearm = (wrist - a.elbow).normalized();
+    EXPECT_NEAR((a.cuff - a.elbow).dot(forearm), sr::kForearmLength - sr::kForearmRadius, 1e-9);
+    EXPECT_NEAR((a.cuff - a.elbow).cross(forearm).norm(), 0.0, 1e-9);
+    // Below the line from the shoulder to the wrist (z toward the feet), and outboard of it.
+    const Vec3d mid = 0.5 * (a.shoulder + wrist);
+    EXPECT_GT(a.elbow.z(), mid.z());
+    EXPECT_GT(a.shoulder.y(), 0.2);  // the right shoulder, beside the torso
+  }
+  // The waiting arm is bent; an arm reaching for a wrist out of reach is straight toward it.
+  const sr::ArmPose rest = sr::arm_pose(true, right_rest);
+  EXPECT_LT((right_rest - rest.shoulder).norm(), 0.9 * (sr::kUpperArmLength + sr::kForearmLength));
+  const Vec3d far(1.5, 0.3, 0.0);
+  const sr::ArmPose reach = sr::arm_pose(true, far);
+  const Vec3d toward = (far - reach.shoulder).normalized();
+  EXPECT_NEAR((reach.elbow - reach.shoulder).normalized().dot(toward), 1.0, 1e-5);
+  EXPECT_NEAR((reach.cuff - reach.elbow).normalized().dot(toward), 1.0, 1e-5);
+}
+
+TEST(Arms, LeftIsTheMirrorImageOfTheRight) {
+  const Vec3d mirror(1, -1, 1);
+  const Vec3d right_wrist = hd::neutral_pose(hd::Side::right).head<3>();
+  const sr::ArmPose r = sr::arm_pose(true, right_wrist);
+  const sr::ArmPose l = sr::arm_pose(false, right_wrist.cwiseProduct(mirror));
+  EXPECT_NEAR((l.shoulder - r.shoulder.cwiseProduct(mirror)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((l.elbow - r.elbow.cwiseProduct(mirror)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((l.cuff - r.cuff.cwiseProduct(mirror)).norm(), 0.0, 1e-12);
+}
+
 }  // namespace

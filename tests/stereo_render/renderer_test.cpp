@@ -302,6 +302,39 @@ TEST(StereoRenderer, HandPoseChangeMovesTheGlove) {
   EXPECT_NEAR(after.v - before.v, p1.v - p0.v, 3.0);
 }
 
+// The suit's arms are drawn where arm_pose puts them and follow the hand: a hand raised
+// forward above the eyes puts its forearm against empty sky, where it must show in both eyes;
+// with the hand back at its waiting pose, the same pixels are sky again.
+TEST(StereoRenderer, ArmsFollowTheHands) {
+  RenderSettings s = alone();
+  s.cosmonaut = s.hands = true;
+  StereoRenderer renderer(s);
+  namespace hd = hand_dynamics;
+  ViewState view;
+  view.left = hd::neutral_pose(hd::Side::left);
+  view.right = hd::neutral_pose(hd::Side::right);
+  view.right.head<3>() = Vec3d(0.30, 0.25, -0.30);
+  const Vec3d chest = chest_origin().cast<double>();
+  const ArmPose arm = arm_pose(true, view.right.head<3>());
+  const Vec3d middle = chest + 0.5 * (arm.elbow + arm.cuff);
+  look_at(view, middle);
+  const std::vector<std::uint8_t> raised = renderer.render(view);
+  view.right = hd::neutral_pose(hd::Side::right);
+  const std::vector<std::uint8_t>& waiting = renderer.render(view);
+  for (int eye = 0; eye < 2; ++eye) {
+    const EyePose e = renderer.eye(view, eye == 0 ? Eye::left : Eye::right);
+    const Frustum f = eye_frustum(FieldOfView{}, eye == 0 ? Eye::left : Eye::right);
+    for (const double along : {0.25, 0.5, 0.75}) {
+      const Vec3d point = chest + arm.elbow + along * (arm.cuff - arm.elbow);
+      const Pixel p = predict(view.r + view.q * point, e.position, e.rotation, f);
+      const int u = static_cast<int>(p.u), v = static_cast<int>(p.v);
+      ASSERT_TRUE(u >= 0 && u < kWidth && v >= 0 && v < kHeight) << "eye " << eye;
+      EXPECT_TRUE(not_black(at(raised, eye, u, v))) << "eye " << eye << " forearm at " << along;
+      EXPECT_FALSE(not_black(at(waiting, eye, u, v))) << "eye " << eye << " at " << along;
+    }
+  }
+}
+
 TEST(GlContext, DeviceOnlyFailsCleanlyWithoutAGpu) {
   {
     const GlContext any;
