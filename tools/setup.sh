@@ -8,6 +8,7 @@ packages=(
   libyaml-cpp-dev libpugixml-dev libzip-dev libcli11-dev libspdlog-dev libfmt-dev
   zip unzip
   libegl-dev libopengl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri libstb-dev ffmpeg
+  libx11-dev xvfb
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -21,6 +21,6 @@ add_library(stereo_render_model STATIC gl_context.cpp renderer.cpp frame_output.
                                         frame_pipeline.cpp)
 target_include_directories(stereo_render_model SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 target_link_libraries(stereo_render_model PUBLIC stereo_render_scene OpenGL::OpenGL OpenGL::EGL
-                      Threads::Threads PRIVATE lifeline_warnings)
+                      Threads::Threads PRIVATE X11::X11 lifeline_warnings)
 
 lifeline_add_fmu(stereo_render SOURCES fmu.cpp LIBRARIES stereo_render_model)

@@ -109,6 +109,10 @@ class StereoRenderComponent final : public sdk::Component {
     p.parameter("show.cosmonaut", settings_.cosmonaut, true, "draw the suit, jetpack, plumes");
     p.parameter("show.hands", settings_.hands, true, "draw the gloves");
     p.parameter("show.panel", settings_.panel, true, "draw the hand controller");
+    p.parameter("window", settings_.window, false,
+                "also show every frame live in a window on an X display (a person in the loop)");
+    p.parameter("window.display", settings_.window_display, "",
+                "the X display of the window; empty: $DISPLAY");
 
     p.output("frames", frames_, "frames rendered so far", Feedthrough::none);
     p.output("frame_time", frame_time_, "s", "wall time of the last frame (render, read-back)",
@@ -169,12 +173,12 @@ class StereoRenderComponent final : public sdk::Component {
     char text[512];
     std::snprintf(text, sizeof text,
                   "%d %d %.17g %.17g %.17g %.17g %.17g %d %d %d %.17g %.17g %.17g "
-                  "%.17g %.17g %d%d%d%d%d",
+                  "%.17g %.17g %d%d%d%d%d %d",
                   s.width, s.height, s.ipd, s.fov.outward, s.fov.inward, s.fov.down, s.fov.up,
                   static_cast<int>(s.platform), static_cast<int>(s.detail), s.shadow_size,
                   s.sun.x(), s.sun.y(), s.sun.z(), s.thrust, s.torque_max, s.station, s.earth,
-                  s.cosmonaut, s.hands, s.panel);
-    return text;
+                  s.cosmonaut, s.hands, s.panel, s.window);
+    return std::string(text) + "|" + s.window_display;
   }
 
   ViewState state_;

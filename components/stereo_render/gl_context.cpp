@@ -2,8 +2,11 @@
 
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
+#include <X11/Xlib.h>
+#include <X11/Xutil.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <vector>
 
@@ -12,10 +15,10 @@
 namespace lifeline::stereo_render {
 namespace {
 
-std::string egl_error(const char* call) {
-  char text[96];
-  std::snprintf(text, sizeof text, "%s failed (EGL error 0x%04X)", call, eglGetError());
-  return text;
+std::string egl_error(const std::string& call) {
+  char code[16];
+  std::snprintf(code, sizeof code, "0x%04X", eglGetError());
+  return call + " failed (EGL error " + code + ")";
 }
 
 bool has_extension(const char* list, const char* name) {
@@ -78,6 +81,34 @@ EGLDisplay surfaceless_display(std::string& name, std::string& why) {
   return display;
 }
 
+// EGL's X11 platform on the named X display (empty: $DISPLAY).
+EGLDisplay x11_display(const std::string& name, Display*& x, std::string& platform_name) {
+  const char* client = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
+  if (!has_extension(client, "EGL_EXT_platform_x11") &&
+      !has_extension(client, "EGL_KHR_platform_x11"))
+    throw RenderError("window: the EGL client has no X11 platform (EGL_EXT_platform_x11)");
+  const char* env = std::getenv("DISPLAY");
+  const std::string shown = !name.empty() ? name : env ? env : "";
+  if (shown.empty())
+    throw RenderError(
+        "window: no X display to open it on (DISPLAY is not set and "
+        "window.display is empty)");
+  x = XOpenDisplay(shown.c_str());
+  if (!x) throw RenderError("window: cannot open X display '" + shown + "' (is an X server up?)");
+  auto platform_display = egl_function<PFNEGLGETPLATFORMDISPLAYEXTPROC>("eglGetPlatformDisplayEXT");
+  EGLDisplay display =
+      platform_display ? platform_display(EGL_PLATFORM_X11_EXT, x, nullptr) : EGL_NO_DISPLAY;
+  EGLint major = 0, minor = 0;
+  if (display == EGL_NO_DISPLAY || !eglInitialize(display, &major, &minor)) {
+    const std::string e = egl_error("eglInitialize on X display '" + shown + "'");
+    XCloseDisplay(x);
+    x = nullptr;
+    throw RenderError("window: " + e);
+  }
+  platform_name = "EGL on X display " + shown;
+  return display;
+}
+
 }  // namespace
 
 Platform parse_platform(const std::string& name) {
@@ -87,26 +118,62 @@ Platform parse_platform(const std::string& name) {
   throw RenderError("unknown EGL platform '" + name + "' (auto, device or surfaceless)");
 }
 
-GlContext::GlContext(Platform platform) {
+GlContext::GlContext(Platform platform, const WindowSpec* window) {
+  try {
+    create(platform, window);
+  } catch (...) {
+    release();  // what was made before the failure: the X display, the window
+    throw;
+  }
+}
+
+void GlContext::create(Platform platform, const WindowSpec* window) {
   EGLDisplay display = EGL_NO_DISPLAY;
-  std::string why = "no hardware EGL device";
-  if (platform != Platform::surfaceless) display = hardware_device_display(platform_name_);
-  if (display == EGL_NO_DISPLAY && platform != Platform::device)
-    display = surfaceless_display(platform_name_, why);
-  if (display == EGL_NO_DISPLAY) throw RenderError("no EGL display: " + why);
+  if (window) {
+    if (platform != Platform::automatic)
+      throw RenderError("window: shown through EGL's X11 platform, so platform must be auto");
+    if (window->width < 1 || window->height < 1)
+      throw RenderError("window: its size must be positive");
+    Display* x = nullptr;
+    display = x11_display(window->display, x, platform_name_);
+    x_display_ = x;
+  } else {
+    std::string why = "no hardware EGL device";
+    if (platform != Platform::surfaceless) display = hardware_device_display(platform_name_);
+    if (display == EGL_NO_DISPLAY && platform != Platform::device)
+      display = surfaceless_display(platform_name_, why);
+    if (display == EGL_NO_DISPLAY) throw RenderError("no EGL display: " + why);
+  }
   display_ = display;
 
   const char* extensions = eglQueryString(display, EGL_EXTENSIONS);
-  if (!has_extension(extensions, "EGL_KHR_surfaceless_context")) {
+  if (!window && !has_extension(extensions, "EGL_KHR_surfaceless_context")) {
     throw RenderError(platform_name_ + " lacks EGL_KHR_surfaceless_context");
   }
   if (!eglBindAPI(EGL_OPENGL_API)) {
     const std::string e = egl_error("eglBindAPI(EGL_OPENGL_API)");
     throw RenderError(e);
   }
-  // No config is needed for an FBO-only context; some drivers still want one.
+  // No config is needed for an FBO-only context; some drivers still want one. A window needs
+  // one that can draw into it, 8 bits a channel like the frames read back.
   EGLConfig config = EGL_NO_CONFIG_KHR;
-  if (!has_extension(extensions, "EGL_KHR_no_config_context")) {
+  if (window) {
+    const EGLint wanted[] = {EGL_SURFACE_TYPE,
+                             EGL_WINDOW_BIT,
+                             EGL_RENDERABLE_TYPE,
+                             EGL_OPENGL_BIT,
+                             EGL_RED_SIZE,
+                             8,
+                             EGL_GREEN_SIZE,
+                             8,
+                             EGL_BLUE_SIZE,
+                             8,
+                             EGL_NONE};
+    EGLint found = 0;
+    if (!eglChooseConfig(display, wanted, &config, 1, &found) || found == 0)
+      throw RenderError(platform_name_ + " has no 8-bit OpenGL window config");
+    config_ = config;
+  } else if (!has_extension(extensions, "EGL_KHR_no_config_context")) {
     const EGLint wanted[] = {EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
     EGLint found = 0;
     if (!eglChooseConfig(display, wanted, &config, 1, &found) || found == 0) {
@@ -126,7 +193,10 @@ GlContext::GlContext(Platform platform) {
     const std::string e = egl_error("eglCreateContext (OpenGL 4.5 core)");
     throw RenderError(platform_name_ + ": no OpenGL 4.5 core context: " + e);
   }
+  if (window) open_window(*window);
   make_current();
+  // The render thread must not wait for the display's refresh: the simulation feeds it.
+  if (surface_) eglSwapInterval(display_, 0);
   const auto text = [](GLenum what) {
     const auto* s = reinterpret_cast<const char*>(glGetString(what));
     return std::string(s ? s : "");
@@ -138,18 +208,95 @@ GlContext::GlContext(Platform platform) {
               renderer_.find("swrast") != std::string::npos;
 }
 
+void GlContext::open_window(const WindowSpec& window) {
+  Display* x = static_cast<Display*>(x_display_);
+  EGLint visual_id = 0;
+  eglGetConfigAttrib(display_, config_, EGL_NATIVE_VISUAL_ID, &visual_id);
+  XVisualInfo wanted{};
+  wanted.visualid = static_cast<VisualID>(visual_id);
+  int count = 0;
+  XVisualInfo* visual = XGetVisualInfo(x, VisualIDMask, &wanted, &count);
+  if (!visual || count == 0) throw RenderError("window: no X visual for the EGL config");
+  const Window root = RootWindow(x, visual->screen);
+  XSetWindowAttributes attributes{};
+  x_colormap_ = XCreateColormap(x, root, visual->visual, AllocNone);
+  attributes.colormap = x_colormap_;
+  attributes.event_mask = StructureNotifyMask | ExposureMask;
+  x_window_ = XCreateWindow(x, root, 0, 0, static_cast<unsigned>(window.width),
+                            static_cast<unsigned>(window.height), 0, visual->depth, InputOutput,
+                            visual->visual, CWColormap | CWEventMask, &attributes);
+  XFree(visual);
+  XStoreName(x, x_window_, window.title.c_str());
+  // A fixed size: the frames are the size the run asked for.
+  XSizeHints hints{};
+  hints.flags = PMinSize | PMaxSize;
+  hints.min_width = hints.max_width = window.width;
+  hints.min_height = hints.max_height = window.height;
+  XSetWMNormalHints(x, x_window_, &hints);
+  Atom wm_delete = XInternAtom(x, "WM_DELETE_WINDOW", False);
+  XSetWMProtocols(x, x_window_, &wm_delete, 1);
+  wm_delete_ = wm_delete;
+  XMapWindow(x, x_window_);
+  XSync(x, False);
+  auto create_surface =
+      egl_function<PFNEGLCREATEPLATFORMWINDOWSURFACEEXTPROC>("eglCreatePlatformWindowSurfaceEXT");
+  Window id = x_window_;
+  surface_ = create_surface ? create_surface(display_, config_, &id, nullptr) : EGL_NO_SURFACE;
+  if (surface_ == EGL_NO_SURFACE) {
+    surface_ = nullptr;
+    throw RenderError("window: " + egl_error("eglCreatePlatformWindowSurfaceEXT"));
+  }
+}
+
+bool GlContext::present(unsigned framebuffer, int width, int height) {
+  if (!surface_ || closed_) return false;
+  make_current();
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, framebuffer);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+  glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  if (!eglSwapBuffers(display_, surface_)) throw RenderError(egl_error("eglSwapBuffers"));
+  Display* x = static_cast<Display*>(x_display_);
+  while (XPending(x) > 0) {
+    XEvent event;
+    XNextEvent(x, &event);
+    if (event.type == ClientMessage &&
+        static_cast<unsigned long>(event.xclient.data.l[0]) == wm_delete_)
+      closed_ = true;  // the run goes on; the window is only a view of it
+  }
+  if (closed_) {
+    XUnmapWindow(x, x_window_);
+    XFlush(x);
+  }
+  return !closed_;
+}
+
 GlContext::~GlContext() {
+  release();
+}
+
+void GlContext::release() {
   if (display_) {
     eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    if (surface_) eglDestroySurface(display_, surface_);
     if (context_) eglDestroyContext(display_, context_);
     // Not eglTerminate: the display is shared by every context of the process on the same
-    // platform, and terminating it would pull the others' resources away.
+    // platform, and terminating it would pull the others' resources away. An X display is
+    // this context's own, so it goes, after EGL has let go of it.
+    if (x_display_) eglTerminate(display_);
   }
+  if (x_display_) {
+    Display* x = static_cast<Display*>(x_display_);
+    if (x_window_) XDestroyWindow(x, x_window_);
+    if (x_colormap_) XFreeColormap(x, x_colormap_);
+    XCloseDisplay(x);
+  }
+  display_ = context_ = surface_ = x_display_ = nullptr;
+  x_window_ = x_colormap_ = 0;
 }
 
 void GlContext::make_current() {
   if (eglGetCurrentContext() == context_) return;
-  if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_))
+  if (!eglMakeCurrent(display_, surface_, surface_, context_))
     throw RenderError(egl_error("eglMakeCurrent"));
 }
 

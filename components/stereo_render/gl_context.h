@@ -1,8 +1,14 @@
-// A headless OpenGL 4.5 core context through EGL, with no window and no default framebuffer:
-// everything is drawn into framebuffer objects. The display is chosen as REFERENCE.md 6.1
-// says: a hardware EGL device first (a device without EGL_MESA_device_software, e.g. an
-// NVIDIA GPU on a machine with no X server), then Mesa's surfaceless platform (llvmpipe on a
-// CPU-only machine). Construction throws RenderError saying what could not be had.
+// An OpenGL 4.5 core context through EGL. Everything is drawn into framebuffer objects; by
+// default there is no window and no default framebuffer, and the display is chosen as
+// REFERENCE.md 6.1 says: a hardware EGL device first (a device without
+// EGL_MESA_device_software, e.g. an NVIDIA GPU on a machine with no X server), then Mesa's
+// surfaceless platform (llvmpipe on a CPU-only machine).
+//
+// With a window (WindowSpec), for a person in the loop watching the run live, the context is
+// made on EGL's X11 platform instead, with an X window and its EGL surface: present() copies
+// a finished frame from its framebuffer object into the window. X11 rather than Wayland: it
+// also runs under Xvfb, where the tests check that the window shows exactly the frame read
+// back. Construction throws RenderError saying what could not be had.
 #pragma once
 
 #include <stdexcept>
@@ -23,9 +29,17 @@ enum class Platform {
 // "auto", "device" or "surfaceless"; throws RenderError for anything else.
 Platform parse_platform(const std::string& name);
 
+// A window on an X display showing the frames.
+struct WindowSpec {
+  int width = 0, height = 0;  // px, the window's inside
+  std::string display;        // X display name; empty: $DISPLAY
+  std::string title = "Lifeline";
+};
+
 class GlContext {
  public:
-  explicit GlContext(Platform platform = Platform::automatic);
+  // No window when `window` is null; a window needs `platform` automatic.
+  explicit GlContext(Platform platform = Platform::automatic, const WindowSpec* window = nullptr);
   ~GlContext();
   GlContext(const GlContext&) = delete;
   GlContext& operator=(const GlContext&) = delete;
@@ -40,9 +54,27 @@ class GlContext {
   // True when the GL implementation renders on the CPU (llvmpipe, softpipe, swrast).
   bool software() const { return software_; }
 
+  bool has_window() const { return surface_ != nullptr; }
+  bool window_open() const { return surface_ != nullptr && !closed_; }
+  // The X window's id (0 without one), for tools that look at it.
+  unsigned long window_id() const { return x_window_; }
+  // Copies the colour of `framebuffer` (width x height from its corner) into the window and
+  // shows it, then handles the window's pending events. Does nothing without a window or once
+  // it has been closed; returns whether it is still open.
+  bool present(unsigned framebuffer, int width, int height);
+
  private:
-  void* display_ = nullptr;  // EGLDisplay
-  void* context_ = nullptr;  // EGLContext
+  void create(Platform platform, const WindowSpec* window);
+  void open_window(const WindowSpec& window);
+  void release();
+
+  void* display_ = nullptr;    // EGLDisplay
+  void* context_ = nullptr;    // EGLContext
+  void* config_ = nullptr;     // EGLConfig (with a window)
+  void* surface_ = nullptr;    // EGLSurface of the window
+  void* x_display_ = nullptr;  // Display*
+  unsigned long x_window_ = 0, x_colormap_ = 0, wm_delete_ = 0;
+  bool closed_ = false;
   std::string platform_name_, renderer_, version_;
   bool software_ = false;
 };

@@ -165,7 +165,7 @@ struct StereoRenderer::Gpu {
   Mat4d far_shadow_unit;       // WCS -> far shadow map (static: the station does not move)
   Vec3d near_shadow_origin{};  // render origin the near map was made for
 
-  explicit Gpu(Platform platform) : context(platform) {}
+  explicit Gpu(const RenderSettings& s, const WindowSpec* window) : context(s.platform, window) {}
 };
 
 namespace {
@@ -234,7 +234,12 @@ StereoRenderer::StereoRenderer(const RenderSettings& settings) : settings_(setti
   if (!(settings_.ipd >= 0.0 && settings_.ipd < 1.0))
     throw RenderError("ipd must be in [0, 1) m, not " + std::to_string(settings_.ipd));
   if (!(settings_.sun.norm() > 0.0)) throw RenderError("the sun direction is zero");
-  gpu_ = std::make_unique<Gpu>(settings_.platform);
+  WindowSpec window;
+  window.width = frame_width();
+  window.height = frame_height();
+  window.display = settings_.window_display;
+  window.title = "Lifeline: the trainee's view (left eye left)";
+  gpu_ = std::make_unique<Gpu>(settings_, settings_.window ? &window : nullptr);
   Gpu& g = *gpu_;
   detail_ = settings_.detail != Detail::automatic ? settings_.detail
             : g.context.software()                ? Detail::light
@@ -616,6 +621,7 @@ const std::vector<std::uint8_t>& StereoRenderer::render(const ViewState& s) {
     glProgramUniform4f(g.lit.id, g.lit.tint, 1, 1, 1, 1);
   }
   glReadPixels(0, 0, frame_width(), frame_height(), GL_RGBA, GL_UNSIGNED_BYTE, pixels_.data());
+  g.context.present(g.frame_fbo, frame_width(), frame_height());
   check_gl("drawing a frame");  // cheap: glGetError does not wait for the GPU
   return pixels_;
 }

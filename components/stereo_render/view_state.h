@@ -4,6 +4,8 @@
 
 #include <Eigen/Geometry>
 
+#include <string>
+
 #include "gl_context.h"
 #include "hand_model.h"
 #include "panel.h"
@@ -39,6 +41,9 @@ struct RenderSettings {
   int shadow_size = 0;                      // px, each shadow map; 0: 2048 on a GPU, 1024 on a CPU
   Vec3d sun = Vec3d(0.55, 0.35, -0.76);     // WCS, toward the sun (normalised on use)
   double thrust = 14.24, torque_max = 2.0;  // N, N m: full plume length (panel_logic's F, T)
+  // A live window on an X display showing every frame (gl_context.h), as well as the output.
+  bool window = false;
+  std::string window_display;  // empty: $DISPLAY
   // What is drawn (tests switch parts off to look at one thing alone).
   bool station = true, earth = true, cosmonaut = true, hands = true, panel = true;
 };

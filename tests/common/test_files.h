@@ -48,8 +48,9 @@ struct CommandResult {
   std::string output;
 };
 
-inline CommandResult run_lifeline(const std::string& args) {
-  const std::string cmd = std::string(LIFELINE_BIN_DIR) + "/lifeline " + args + " 2>&1";
+// A shell command line, its output (stdout and stderr) and exit code.
+inline CommandResult run_command(const std::string& command) {
+  const std::string cmd = command + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   CommandResult r;
   if (!p) return r;
@@ -58,6 +59,10 @@ inline CommandResult run_lifeline(const std::string& args) {
   const int status = pclose(p);
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
+}
+
+inline CommandResult run_lifeline(const std::string& args) {
+  return run_command(std::string(LIFELINE_BIN_DIR) + "/lifeline " + args);
 }
 
 }  // namespace lifeline::testing

@@ -9,5 +9,7 @@ lifeline_add_test(hand_scenario_test SOURCES hand_scenario_test.cpp
                   DEPENDS lifeline devices_fmu hand_dynamics_fmu panel_logic_fmu)
 
 # A recorded session streamed over UDP into a real-time run, against the same trace from file.
+# And the live drill as shipped, with its window on a private Xvfb.
 lifeline_add_test(live_bridge_test SERIAL SOURCES live_bridge_test.cpp
-                  DEPENDS lifeline devices_fmu hand_dynamics_fmu panel_logic_fmu)
+                  DEPENDS lifeline devices_fmu hand_dynamics_fmu panel_logic_fmu body_dynamics_fmu
+                          camera_rig_fmu stereo_render_fmu)

@@ -17,6 +17,7 @@
 
 #include "processes.h"
 #include "test_files.h"
+#include "xvfb.h"
 
 namespace lifeline::testing {
 namespace {
@@ -142,6 +143,24 @@ TEST(LiveBridge, AStreamedTraceFliesTheHandsAsTheSameTraceFromFile) {
   EXPECT_GT(received.value.back(), 2000);
   EXPECT_EQ(rejected.value.back(), 0);
   fs::remove_all(dir);
+}
+
+// The live drill as shipped: every component initialises with the bridge bound and the
+// window open on an X display (a private Xvfb), and a missing display is named.
+TEST(LiveScenario, InitialisesWithTheBridgeAndTheWindow) {
+  if (!xvfb_installed()) GTEST_SKIP() << "Xvfb is not installed";
+  const Xvfb server;
+  ASSERT_FALSE(server.display().empty()) << "Xvfb did not start";
+  const std::string lifeline = std::string(LIFELINE_BIN_DIR) + "/lifeline";
+  const std::string check =
+      " check " + std::string(LIFELINE_SOURCE_DIR) + "/scenarios/tumble_arrest_live.yaml";
+  CommandResult r = run_command("DISPLAY=" + server.display() + " " + lifeline + check);
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("valid: 6 components"), std::string::npos) << r.output;
+  r = run_command("env -u DISPLAY " + lifeline + check);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("instance 'view'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("DISPLAY is not set"), std::string::npos) << r.output;
 }
 
 }  // namespace

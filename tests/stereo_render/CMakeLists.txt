@@ -5,3 +5,4 @@ lifeline_add_test(renderer_test SOURCES renderer_test.cpp LIBRARIES stereo_rende
 lifeline_add_test(render_scenario_test SOURCES render_scenario_test.cpp
                   DEPENDS lifeline stereo_render_fmu body_dynamics_fmu)
 target_include_directories(render_scenario_test SYSTEM PRIVATE ${STB_INCLUDE_DIR})
+lifeline_add_test(window_test SOURCES window_test.cpp LIBRARIES stereo_render_model X11::X11)
