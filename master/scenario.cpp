@@ -819,8 +819,10 @@ void Loader::read_drill(const Value& v) {
   // Gestures are checked by the operator's own parser as it will play them (they chain, so one
   // is only valid after the ones before it); its line points back at the event. A script of
   // readings and moves alone may be for any operator FMU, whose outputs the wiring checks.
-  const bool gestures = std::any_of(drill.script.begin(), drill.script.end(),
-                                    [](const auto& e) { return e.action == DrillAction::gesture; });
+  // Head turns too: their range is the devices' rule.
+  const bool gestures = std::any_of(drill.script.begin(), drill.script.end(), [](const auto& e) {
+    return e.action == DrillAction::gesture || e.reading.starts_with("head.");
+  });
   if (gestures) try {
       devices::parse_script(drill_script_text(drill), "drill");
     } catch (const devices::ScriptError& e) {

@@ -759,6 +759,10 @@ TEST_F(ScenarioTest, AGestureTheOperatorCannotPlayPointsAtItsEvent) {
                         11, 24, "drill.script", "before");
   EXPECT_SCENARIO_ERROR(kDrill + "    - {at: 1, right: wave hello}\n", 10, 22, "drill.script",
                         "gesture");
+  // A head turn past half a revolution, likewise: the event's own line.
+  EXPECT_SCENARIO_ERROR(kDrill + "    - {at: 0.5, set: pwr_switch, to: 1}\n" +
+                            "    - {at: 1, move: head.pitch, to: 4, over: 1}\n",
+                        11, 7, "drill.script", "value 4 for head.pitch out of range [-pi, pi] rad");
 }
 
 TEST_F(ScenarioTest, DrillSetNeedsTo) {
