@@ -1,7 +1,8 @@
 # The default drill (tumble_arrest.yaml) flown with the hands: the whole chain of the seed's
 # functional scheme (figure 7), devices -> hand_dynamics -> panel_logic -> body_dynamics, and
 # the trainee's view (camera_rig -> stereo_render). No reading is set directly: the scripted
-# operator's gestures move the right hand's fingers, and the fingers operate the panel. They
+# operator's gestures move the hands' fingers, and the fingers operate the panel, as on
+# SAFER's hand controller: the left hand the switches and RTRN, the right hand the grip. They
 # switch PWR on, engage attitude hold with the joystick's button, select TRAN, grasp the
 # joystick and push it forward, and press RTRN; the head looks down at the hand controller
 # while the hand works it and out again in between. The drill passes on the same criteria as
@@ -70,16 +71,20 @@ drill:
   operator: operator
   script:
     - {at: 0.0, move: head.pitch, to: -0.9, over: 0.6}   # look down at the hand controller
-    - {at: 0.5, right: flip pwr_switch on}
+    - {at: 0.5, left: flip pwr_switch on}                 # the switches are the left hand's
+    - {at: 2.2, left: release}                            # back to where it waits
     - {at: 2.2, right: press aah_button for 0.3}
+    - {at: 4.0, right: release}
     - {at: 4.0, move: head.pitch, to: 0, over: 1.0}      # look out while the tumble stops
     - {at: 11.0, move: head.pitch, to: -0.9, over: 0.8}
-    - {at: 12.0, right: flip mode_switch on}
+    - {at: 12.0, left: flip mode_switch on}
+    - {at: 13.7, left: release}
     - {at: 14.0, right: grasp joystick}
     - {at: 15.4, right: deflect joy.x 1 over 0.5}          # TRAN: +x thrust while held
     - {at: 16.4, right: deflect joy.x 0 over 0.5}
-    - {at: 16.9, right: release}
-    - {at: 19.0, right: press rtrn_button for 0.3}
+    - {at: 16.9, right: release}                          # let the grip go
+    - {at: 19.0, left: press rtrn_button for 0.3}
+    - {at: 20.8, left: release}
     - {at: 21.0, move: head.pitch, to: 0, over: 1.0}      # and watch the way back
 
 metrics:

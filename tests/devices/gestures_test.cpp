@@ -323,6 +323,22 @@ TEST(GesturesOnThePanel, PressAah) {
   EXPECT_LT(run.deepest, kMaxPenetration);
 }
 
+// SAFER's hand controller has the joystick for the right hand and the switches for the left:
+// the left hand flips PWR and MODE and presses RTRN, each staying set (or springing back) once
+// the hand is gone, and nothing else moves.
+TEST(GesturesOnThePanel, LeftHandWorksTheSwitchesAndRtrn) {
+  const Played run = play(
+      "0.2 left flip pwr_switch on\n2.0 left flip mode_switch on\n4.0 left press rtrn_button\n",
+      6.5);
+  report("left hand", run);
+  EXPECT_GE(run.min(&R::pwr_switch, 1.8, 6.5), 0.95);
+  EXPECT_GE(run.min(&R::mode_switch, 3.6, 6.5), 0.95);
+  EXPECT_GT(run.min(&R::rtrn_button, 5.1, 5.4), 0.5);
+  EXPECT_LT(run.max(&R::rtrn_button, 5.9, 6.5), 0.05);
+  expect_untouched(run, {&R::pwr_switch, &R::mode_switch, &R::rtrn_button});
+  EXPECT_LT(run.deepest, kMaxPenetration);
+}
+
 struct Deflection {
   const char* axis;
   double value;
