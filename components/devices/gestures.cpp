@@ -362,7 +362,7 @@ JointVector grasp_posture() {
 
 // Offsets `finger`'s joints of q so that its PD stiffness pushes the tip with `force` (CCS).
 void press_with(const hd::HandModel& model, int finger, const Vec3& force, JointVector& q) {
-  static const hd::HandGains gains = hd::default_gains(model);
+  const hd::HandGains gains = hd::default_gains(model);  // planning time: not per step
   hd::HandData d;
   d.q = q;
   hd::forward_kinematics(model, d);

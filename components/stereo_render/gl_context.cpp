@@ -81,6 +81,16 @@ EGLDisplay surfaceless_display(std::string& name, std::string& why) {
   return display;
 }
 
+// When the connection to the X server breaks (the server went away), Xlib calls the I/O error
+// handler, whose default prints and exits, and then the display's exit handler, whose default
+// exits. Here neither exits: the window is marked lost and the run goes on headless.
+int x_io_error(Display*) {
+  return 0;
+}
+void x_connection_lost(Display*, void* lost) {
+  *static_cast<bool*>(lost) = true;
+}
+
 // EGL's X11 platform on the named X display (empty: $DISPLAY).
 EGLDisplay x11_display(const std::string& name, Display*& x, std::string& platform_name) {
   const char* client = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
@@ -137,6 +147,8 @@ void GlContext::create(Platform platform, const WindowSpec* window) {
     Display* x = nullptr;
     display = x11_display(window->display, x, platform_name_);
     x_display_ = x;
+    XSetIOErrorHandler(x_io_error);  // process-wide; this is the process's only X client
+    XSetIOErrorExitHandler(x, x_connection_lost, &x_lost_);
   } else {
     std::string why = "no hardware EGL device";
     if (platform != Platform::surfaceless) display = hardware_device_display(platform_name_);
@@ -250,23 +262,29 @@ void GlContext::open_window(const WindowSpec& window) {
 
 bool GlContext::present(unsigned framebuffer, int width, int height) {
   if (!surface_ || closed_) return false;
-  make_current();
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, framebuffer);
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
-  glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-  if (!eglSwapBuffers(display_, surface_)) throw RenderError(egl_error("eglSwapBuffers"));
+  // The window's events first: reading them also finds a server that has gone, before a swap
+  // would wait on its dead connection.
   Display* x = static_cast<Display*>(x_display_);
-  while (XPending(x) > 0) {
+  while (!x_lost_ && XPending(x) > 0) {
     XEvent event;
     XNextEvent(x, &event);
     if (event.type == ClientMessage &&
         static_cast<unsigned long>(event.xclient.data.l[0]) == wm_delete_)
       closed_ = true;  // the run goes on; the window is only a view of it
   }
+  if (x_lost_) closed_ = true;
   if (closed_) {
-    XUnmapWindow(x, x_window_);
-    XFlush(x);
+    if (!x_lost_) {
+      XUnmapWindow(x, x_window_);
+      XFlush(x);
+    }
+    return false;
   }
+  make_current();
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, framebuffer);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+  glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  if (!eglSwapBuffers(display_, surface_)) closed_ = true;  // the surface is gone with the server
   return !closed_;
 }
 
@@ -275,7 +293,10 @@ GlContext::~GlContext() {
 }
 
 void GlContext::release() {
-  if (display_) {
+  if (display_ && x_lost_) {
+    // The X server is gone: what EGL and Xlib hold for it cannot be freed through it.
+    eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+  } else if (display_) {
     eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     if (surface_) eglDestroySurface(display_, surface_);
     if (context_) eglDestroyContext(display_, context_);
@@ -284,7 +305,7 @@ void GlContext::release() {
     // this context's own, so it goes, after EGL has let go of it.
     if (x_display_) eglTerminate(display_);
   }
-  if (x_display_) {
+  if (x_display_ && !x_lost_) {
     Display* x = static_cast<Display*>(x_display_);
     if (x_window_) XDestroyWindow(x, x_window_);
     if (x_colormap_) XFreeColormap(x, x_colormap_);

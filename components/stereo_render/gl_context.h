@@ -75,6 +75,7 @@ class GlContext {
   void* x_display_ = nullptr;  // Display*
   unsigned long x_window_ = 0, x_colormap_ = 0, wm_delete_ = 0;
   bool closed_ = false;
+  bool x_lost_ = false;  // the X server went away (Xlib's I/O error)
   std::string platform_name_, renderer_, version_;
   bool software_ = false;
 };

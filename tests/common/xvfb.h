@@ -40,10 +40,13 @@ class Xvfb {
     close(fds[0]);
     if (got > 1) display_ = ":" + std::string(text, got - 1);
   }
-  ~Xvfb() {
+  ~Xvfb() { stop(); }
+  // Ends the server (as a crash or a logout would, for the clients).
+  void stop() {
     if (pid_ > 0) {
       kill(pid_, SIGTERM);
       waitpid(pid_, nullptr, 0);
+      pid_ = -1;
     }
   }
   Xvfb(const Xvfb&) = delete;

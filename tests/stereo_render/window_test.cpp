@@ -131,6 +131,22 @@ TEST(Window, ClosingItStopsTheViewNotTheRendering) {
   XCloseDisplay(x);
 }
 
+// The X server going away in the middle of a run (a crash, a logout) loses the window, not
+// the run: Xlib's exit on a broken connection is replaced, and frames go on being read back.
+TEST(Window, LosingTheXServerLosesOnlyTheWindow) {
+  if (!xvfb_installed()) GTEST_SKIP() << "Xvfb is not installed";
+  Xvfb server;
+  ASSERT_FALSE(server.display().empty());
+  StereoRenderer renderer(windowed(server.display()));
+  renderer.add_marker(Vec3d(3.0, 0.0, 0.0), 0.5, Vec3f(1.0f, 0.0f, 1.0f));
+  ViewState view;
+  const std::vector<std::uint8_t> before = renderer.render(view);
+  ASSERT_TRUE(renderer.context().window_open());
+  server.stop();
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(renderer.render(view), before);
+  EXPECT_FALSE(renderer.context().window_open());
+}
+
 std::string error_of(const RenderSettings& s) {
   try {
     StereoRenderer r(s);
