@@ -293,10 +293,7 @@ GlContext::~GlContext() {
 }
 
 void GlContext::release() {
-  if (display_ && x_lost_) {
-    // The X server is gone: what EGL and Xlib hold for it cannot be freed through it.
-    eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-  } else if (display_) {
+  if (display_) {
     eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     if (surface_) eglDestroySurface(display_, surface_);
     if (context_) eglDestroyContext(display_, context_);
@@ -305,10 +302,14 @@ void GlContext::release() {
     // this context's own, so it goes, after EGL has let go of it.
     if (x_display_) eglTerminate(display_);
   }
-  if (x_display_ && !x_lost_) {
+  if (x_display_) {
+    // After the server is gone, XCloseDisplay only frees (Xlib skips the requests of a
+    // connection that has failed); the window and colormap went with the server.
     Display* x = static_cast<Display*>(x_display_);
-    if (x_window_) XDestroyWindow(x, x_window_);
-    if (x_colormap_) XFreeColormap(x, x_colormap_);
+    if (!x_lost_) {
+      if (x_window_) XDestroyWindow(x, x_window_);
+      if (x_colormap_) XFreeColormap(x, x_colormap_);
+    }
     XCloseDisplay(x);
   }
   display_ = context_ = surface_ = x_display_ = nullptr;
