@@ -5,6 +5,8 @@
 #include <X11/Xlib.h>
 #include <X11/Xutil.h>
 
+#include <dlfcn.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -88,7 +90,7 @@ int x_io_error(Display*) {
   return 0;
 }
 void x_connection_lost(Display*, void* lost) {
-  *static_cast<bool*>(lost) = true;
+  if (lost) *static_cast<bool*>(lost) = true;  // null once the context is gone
 }
 
 // EGL's X11 platform on the named X display (empty: $DISPLAY).
@@ -103,6 +105,10 @@ EGLDisplay x11_display(const std::string& name, Display*& x, std::string& platfo
     throw RenderError(
         "window: no X display to open it on (DISPLAY is not set and "
         "window.display is empty)");
+  // Xlib and xcb stay loaded for the life of the process, even when the FMU that opened the
+  // display is unloaded: the connection outlives it (GlContext::release).
+  for (const char* library : {"libX11.so.6", "libxcb.so.1"})
+    dlopen(library, RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
   x = XOpenDisplay(shown.c_str());
   if (!x) throw RenderError("window: cannot open X display '" + shown + "' (is an X server up?)");
   auto platform_display = egl_function<PFNEGLGETPLATFORMDISPLAYEXTPROC>("eglGetPlatformDisplayEXT");
@@ -298,19 +304,19 @@ void GlContext::release() {
     if (surface_) eglDestroySurface(display_, surface_);
     if (context_) eglDestroyContext(display_, context_);
     // Not eglTerminate: the display is shared by every context of the process on the same
-    // platform, and terminating it would pull the others' resources away. An X display is
-    // this context's own, so it goes, after EGL has let go of it.
-    if (x_display_) eglTerminate(display_);
+    // platform, and terminating it would pull the others' resources away. Mesa also unloads
+    // its driver on the last terminate, orphaning the caches it never frees.
   }
   if (x_display_) {
-    // After the server is gone, XCloseDisplay only frees (Xlib skips the requests of a
-    // connection that has failed); the window and colormap went with the server.
+    // The window goes; the X connection stays open for the rest of the process, because the
+    // EGL display made on it does (Mesa terminates it at exit, through this connection).
     Display* x = static_cast<Display*>(x_display_);
+    XSetIOErrorExitHandler(x, x_connection_lost, nullptr);
     if (!x_lost_) {
       if (x_window_) XDestroyWindow(x, x_window_);
       if (x_colormap_) XFreeColormap(x, x_colormap_);
+      XFlush(x);
     }
-    XCloseDisplay(x);
   }
   display_ = context_ = surface_ = x_display_ = nullptr;
   x_window_ = x_colormap_ = 0;
