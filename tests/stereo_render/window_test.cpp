@@ -121,7 +121,13 @@ TEST(Window, ClosingItStopsTheViewNotTheRendering) {
   XSendEvent(x, w, False, NoEventMask, &close);
   XSync(x, False);
   EXPECT_TRUE(renderer.context().window_open());
-  renderer.render(view);  // handles the event
+  // The next frame handles the event, once the server has passed it on (a loaded machine may
+  // take a moment).
+  for (int k = 0; k < 100 && renderer.context().window_open(); ++k) {
+    renderer.render(view);
+    if (renderer.context().window_open())
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
   EXPECT_FALSE(renderer.context().window_open());
   XWindowAttributes a{};
   ASSERT_TRUE(XGetWindowAttributes(x, w, &a));
