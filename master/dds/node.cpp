@@ -169,6 +169,7 @@ class Node {
     expected_seq_ = 1;
     node_index_ = -1;
     rejected_ = 0;
+    master_writer_ = 0;
   }
 
   // A component stuck in an FMI call cannot be released, and the loop that would notice
@@ -188,7 +189,12 @@ class Node {
     }
   }
 
+  // The run's master has left: its command writer is no longer matched, or (before its first
+  // command, or as it dies) no writer is alive. The writer is followed by its own handle, so
+  // that the next master, already matched on the same topic, does not hide the departure of
+  // the last one whose stop was lost.
   bool master_gone() {
+    if (master_writer_ != 0 && !writer_matched(command_reader_, master_writer_)) return true;
     dds_liveliness_changed_status_t live{};
     check(dds_get_liveliness_changed_status(command_reader_.get(), &live),
           "dds_get_liveliness_changed_status");
@@ -336,6 +342,7 @@ class Node {
         ++rejected_;
         continue;
       }
+      if (master_writer_ == 0) master_writer_ = info[i].publication_handle;
       ++expected_seq_;
       execute(c);
     }
@@ -470,6 +477,7 @@ class Node {
   std::uint64_t run_id_ = 0, expected_seq_ = 1;
   std::int32_t node_index_ = -1;
   std::uint32_t rejected_ = 0;
+  dds_instance_handle_t master_writer_ = 0;  // the run's command writer, from its first command
   bool stopped_ = false, in_run_ = false;
   std::atomic<bool> master_seen_ = false, watchdog_stop_ = false;
   std::atomic<std::int64_t> busy_since_ns_ = 0;  // dds_time() of the FMI call under way, or 0

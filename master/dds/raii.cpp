@@ -1,5 +1,8 @@
 #include "raii.h"
 
+#include <algorithm>
+#include <array>
+
 namespace lifeline::dds {
 
 DdsError::DdsError(const std::string& call, dds_return_t rc_)
@@ -115,6 +118,14 @@ std::uint32_t matched_writers(const Reader& r) {
   dds_subscription_matched_status_t st{};
   check(dds_get_subscription_matched_status(r.get(), &st), "dds_get_subscription_matched_status");
   return st.current_count;
+}
+
+bool writer_matched(const Reader& r, dds_instance_handle_t writer) {
+  std::array<dds_instance_handle_t, 64> handles{};
+  const dds_return_t n = dds_get_matched_publications(r.get(), handles.data(), handles.size());
+  check(n, "dds_get_matched_publications");
+  if (static_cast<std::size_t>(n) > handles.size()) return true;
+  return std::find(handles.begin(), handles.begin() + n, writer) != handles.begin() + n;
 }
 
 }  // namespace lifeline::dds

@@ -159,5 +159,8 @@ Condition make_read_condition(const Reader& r);
 // Publication / subscription matches so far (waiting for them before the first write).
 std::uint32_t matched_readers(const Writer& w);
 std::uint32_t matched_writers(const Reader& r);
+// Whether the writer with this instance handle is still matched with the reader (true when
+// more writers match than can be listed without allocating: it cannot be ruled out).
+bool writer_matched(const Reader& r, dds_instance_handle_t writer);
 
 }  // namespace lifeline::dds
