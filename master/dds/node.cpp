@@ -143,6 +143,7 @@ class Node {
       }
     }
     while (!stopped_) {
+      take_repeated_setups();
       take_commands();
       if (stopped_) break;
       if (master_gone()) {
@@ -217,6 +218,28 @@ class Node {
     }
     if (n > 0) dds_return_loan(setup_reader_.get(), samples, n);
     return done;
+  }
+
+  // Setups that come during a run. One of this run, sent again, means the master has not had
+  // our reply: it went out before the master's reader had matched our writer, which the
+  // reader of a master just gone can hide from wait_for_master_reader(). So it is answered
+  // again, as long as no command has come. One of another run is dropped: its master sends
+  // it again until this run is over. Taking them also keeps the waitset from spinning.
+  void take_repeated_setups() {
+    void* samples[1] = {nullptr};
+    dds_sample_info_t info[1];
+    for (;;) {
+      const int n = check(dds_take(setup_reader_.get(), samples, info, 1, 1), "dds_take");
+      if (n <= 0) return;
+      const auto& s = *static_cast<const lifeline_dds_Setup*>(samples[0]);
+      const bool again = info[0].valid_data && s.node && o_.name == s.node && s.run_id == run_id_ &&
+                         expected_seq_ == 1;
+      dds_return_loan(setup_reader_.get(), samples, n);
+      if (again) {
+        wait_for_master_reader();
+        reply(0, -1);
+      }
+    }
   }
 
   void log(const master::FmuLogMessage& m) {
