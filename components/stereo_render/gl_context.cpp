@@ -282,7 +282,7 @@ bool GlContext::present(unsigned framebuffer, int width, int height) {
   if (closed_) {
     if (!x_lost_) {
       XUnmapWindow(x, x_window_);
-      XFlush(x);
+      XSync(x, False);  // gone from the screen when present() returns
     }
     return false;
   }
