@@ -112,7 +112,7 @@ TEST(LiveBridge, AStreamedTraceFliesTheHandsAsTheSameTraceFromFile) {
                            (dir / "live").string(), "--no-progress"},
                           dir / "live.log");
   r = run_lifeline("stream " + session.string() + " --to udp:127.0.0.1:" + std::to_string(port) +
-                   " --rate 1000 --delay 0.3");
+                   " --rate 1000 --delay 1.0");  // after the run's set-up, even under ASan
   EXPECT_EQ(r.code, 0) << r.output;
   int status = 0;
   for (int i = 0; i < 200 && ::waitpid(run, &status, WNOHANG) == 0; ++i)
@@ -130,7 +130,7 @@ TEST(LiveBridge, AStreamedTraceFliesTheHandsAsTheSameTraceFromFile) {
   ASSERT_FALSE(std::isnan(t_file));
   ASSERT_FALSE(std::isnan(t_live)) << "the streamed hand never flipped PWR";
   EXPECT_GT(t_live, t_file - 0.05);
-  EXPECT_LT(t_live, t_file + 0.8);
+  EXPECT_LT(t_live, t_file + 1.5);
   EXPECT_GT(from_file.value.back(), 0.95);
   EXPECT_GT(live.value.back(), 0.95);
   // Nothing else was pressed in either run, and no packet was rejected.
