@@ -395,26 +395,32 @@ Gesture parse_gesture(const std::vector<std::string_view>& fields, double time,
   return g;
 }
 
+// Sorts moves by time (stably) and starts each where its target is at its time: at rest, at
+// the end of the previous move of the same target, or part way along it when that move has
+// not ended yet. `slot` numbers a move's target (below N), `rest` gives where it starts.
+template <std::size_t N, class Move, class Slot, class Rest>
+void chain(std::vector<Move>& moves, Slot slot, Rest rest) {
+  std::stable_sort(moves.begin(), moves.end(),
+                   [](const Move& a, const Move& b) { return a.time < b.time; });
+  std::array<const Move*, N> previous{};
+  for (Move& m : moves) {
+    const Move*& before = previous[slot(m)];
+    m.from = before != nullptr ? position_at(*before, m.time) : rest(m);
+    before = &m;
+  }
+}
+
 void sort_and_chain(Script& script) {
-  std::stable_sort(script.moves.begin(), script.moves.end(),
-                   [](const HandMove& a, const HandMove& b) { return a.time < b.time; });
-  // Each move starts where its coordinate's target is at its time: at rest, at the end of the
-  // previous move, or part way along it when that move has not ended yet.
-  std::array<std::array<const HandMove*, kHandCoordinates>, kHands> previous{};
-  for (HandMove& m : script.moves) {
-    const HandMove*& before =
-        previous[static_cast<std::size_t>(m.hand)][static_cast<std::size_t>(m.coordinate)];
-    m.from = before != nullptr ? position_at(*before, m.time) : hand_rest(m.hand, m.coordinate);
-    before = &m;
-  }
-  std::stable_sort(script.head_moves.begin(), script.head_moves.end(),
-                   [](const HeadMove& a, const HeadMove& b) { return a.time < b.time; });
-  std::array<const HeadMove*, kHeadAngles> head_before{};
-  for (HeadMove& m : script.head_moves) {
-    const HeadMove*& before = head_before[static_cast<std::size_t>(m.axis)];
-    m.from = before != nullptr ? position_at(*before, m.time) : 0.0;
-    before = &m;
-  }
+  chain<kHands * kHandCoordinates>(
+      script.moves,
+      [](const HandMove& m) {
+        return static_cast<std::size_t>(m.hand) * kHandCoordinates +
+               static_cast<std::size_t>(m.coordinate);
+      },
+      [](const HandMove& m) { return hand_rest(m.hand, m.coordinate); });
+  chain<kHeadAngles>(
+      script.head_moves, [](const HeadMove& m) { return static_cast<std::size_t>(m.axis); },
+      [](const HeadMove&) { return 0.0; });  // the head starts looking straight ahead
 }
 
 // Expands the gestures, in time order, into moves: each from the hand's targets at its time

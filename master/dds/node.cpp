@@ -204,19 +204,26 @@ class Node {
     return master_seen_ && (matched == 0 || (live.alive_count == 0 && live.not_alive_count > 0));
   }
 
-  bool take_setup() {
+  // Takes one setup sample, and calls use(setup) if it is addressed to this node (while the
+  // sample is on loan). Returns whether there was a sample at all.
+  template <class Use>
+  bool take_one_setup(Use&& use) {
     void* samples[1] = {nullptr};
     dds_sample_info_t info[1];
     const int n = check(dds_take(setup_reader_.get(), samples, info, 1, 1), "dds_take");
+    if (n <= 0) return false;
+    const auto& s = *static_cast<const lifeline_dds_Setup*>(samples[0]);
+    if (info[0].valid_data && s.node && o_.name == s.node) use(s);
+    dds_return_loan(setup_reader_.get(), samples, n);
+    return true;
+  }
+
+  bool take_setup() {
     bool done = false;
-    if (n > 0 && info[0].valid_data) {
-      const auto& s = *static_cast<const lifeline_dds_Setup*>(samples[0]);
-      if (s.node && o_.name == s.node) {
-        configure(s);
-        done = true;
-      }
-    }
-    if (n > 0) dds_return_loan(setup_reader_.get(), samples, n);
+    take_one_setup([&](const lifeline_dds_Setup& s) {
+      configure(s);
+      done = true;
+    });
     return done;
   }
 
@@ -226,19 +233,14 @@ class Node {
   // again, as long as no command has come. One of another run is dropped: its master sends
   // it again until this run is over. Taking them also keeps the waitset from spinning.
   void take_repeated_setups() {
-    void* samples[1] = {nullptr};
-    dds_sample_info_t info[1];
-    for (;;) {
-      const int n = check(dds_take(setup_reader_.get(), samples, info, 1, 1), "dds_take");
-      if (n <= 0) return;
-      const auto& s = *static_cast<const lifeline_dds_Setup*>(samples[0]);
-      const bool again = info[0].valid_data && s.node && o_.name == s.node && s.run_id == run_id_ &&
-                         expected_seq_ == 1;
-      dds_return_loan(setup_reader_.get(), samples, n);
-      if (again) {
-        wait_for_master_reader();
-        reply(0, -1);
-      }
+    bool again = false;
+    while (take_one_setup([&](const lifeline_dds_Setup& s) {
+      again = again || (s.run_id == run_id_ && expected_seq_ == 1);
+    })) {
+    }
+    if (again) {
+      wait_for_master_reader();
+      reply(0, -1);
     }
   }
 

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <string>
 
 #include "forward_kinematics.h"
@@ -224,7 +225,10 @@ struct Played {
   }
 };
 
-Played play(const std::string& text, double seconds) {
+// Every step is also shown to `observe` (time, model, data) when one is given.
+using Observer = std::function<void(double, const hd::SceneModel&, const hd::SceneData&)>;
+
+Played play(const std::string& text, double seconds, const Observer& observe = nullptr) {
   const dv::Script script = dv::parse_script(text, "drill.txt");
   static const hd::SceneModel model;
   hd::SceneData data;
@@ -247,6 +251,7 @@ Played play(const std::string& text, double seconds) {
     run.t.push_back(time);
     run.readings.push_back(hd::panel_readings(model.panel, data.panel_q));
     run.deepest = std::max(run.deepest, data.max_penetration);
+    if (observe) observe(time, model, data);
   }
   return run;
 }
@@ -371,35 +376,21 @@ TEST_P(GraspAndDeflect, TakesTheAxisOverAndReturns) {
 // the grip with about kGripForce (the normal impulses of the contact rows, per step), and
 // with nearly the same force, which is why closing the hand leaves the grip where it is.
 TEST(GraspAndHold, SqueezesWithEqualForcesOfTheSetSize) {
-  const dv::Script script = dv::parse_script("0.2 right grasp joystick\n", "hold.txt");
-  static const hd::SceneModel model;
-  hd::SceneData data;
-  const auto targets = [&](double time) {
-    const dv::HandTargets h = dv::evaluate_hands(script, time);
-    for (int k = 0; k < hd::kDof; ++k) {
-      data.q_desired[1][k] = h.qd[1][k];
-      data.qd_desired[1][k] = h.qd_dot[1][k];
-      data.q_desired[0][k] = h.qd[0][k];
-    }
-  };
-  targets(0.0);
-  hd::reset(model, data);
   const int thumb = 2 + hd::kPhalangesPerFinger * 0 + 2;   // the distal capsules (scene.h)
   const int little = 2 + hd::kPhalangesPerFinger * 4 + 2;  //   of thumb and little finger
   double force[2] = {0, 0};
   int samples = 0;
-  for (int k = 1; k <= 2500; ++k) {
-    targets(k * model.settings.dt);
-    hd::step(model, data);
-    if (k <= 2000) continue;  // the grasp ends at 1.6 s; held still from 2.0 s
-    for (int r = 0; r < data.rows; ++r) {
-      const hd::RowKey& key = data.row_key[r];
-      if (key.kind != 0 || key.hand != 1 || key.b != hd::kGrip || key.c >= 100) continue;
-      if (key.a == thumb) force[0] += data.impulse[r] / model.settings.dt;
-      if (key.a == little) force[1] += data.impulse[r] / model.settings.dt;
-    }
-    ++samples;
-  }
+  play("0.2 right grasp joystick\n", 2.5,
+       [&](double time, const hd::SceneModel& model, const hd::SceneData& data) {
+         if (time <= 2.0) return;  // the grasp ends at 1.6 s; held still from 2.0 s
+         for (int r = 0; r < data.rows; ++r) {
+           const hd::RowKey& key = data.row_key[r];
+           if (key.kind != 0 || key.hand != 1 || key.b != hd::kGrip || key.c >= 100) continue;
+           if (key.a == thumb) force[0] += data.impulse[r] / model.settings.dt;
+           if (key.a == little) force[1] += data.impulse[r] / model.settings.dt;
+         }
+         ++samples;
+       });
   force[0] /= samples;
   force[1] /= samples;
   std::printf("held: thumb %.2f N, little finger %.2f N (set %.1f N)\n", force[0], force[1],
