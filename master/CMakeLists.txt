@@ -13,10 +13,15 @@ target_include_directories(lifeline_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # The drill's script is checked by the operator's own parser (components/devices/script.h).
 target_link_libraries(lifeline_scenario PRIVATE yaml-cpp devices_model lifeline_warnings)
 
+# Plots as SVG text (presentation only: no simulation in it).
+add_library(lifeline_plot STATIC plot.cpp)
+target_include_directories(lifeline_plot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(lifeline_plot PRIVATE lifeline_warnings)
+
 # The master algorithm: wiring, macro-step, drill scoring, verification studies.
 add_library(lifeline_master STATIC wiring.cpp co_simulation.cpp drill_report.cpp comparison.cpp)
 target_include_directories(lifeline_master PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lifeline_master PUBLIC lifeline_fmu_import lifeline_scenario
-                      PRIVATE lifeline_dds lifeline_warnings)
+                      PRIVATE lifeline_dds lifeline_plot lifeline_warnings)
 
 add_subdirectory(cli)

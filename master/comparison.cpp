@@ -5,9 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <map>
 #include <sstream>
 #include <utility>
+
+#include "plot.h"
 
 namespace lifeline::master {
 
@@ -335,191 +336,53 @@ std::string DivergenceStudy::report(const RunSummary& summary) const {
 
 // ---- The plot -----------------------------------------------------------------------------
 
-namespace {
-
-std::string xml_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.1f", v);
-  return buf;
-}
-
-// A 1-2-5 step giving about `count` intervals over span.
-double nice_step(double span, int count) {
-  const double raw = span / count;
-  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-  for (double f : {1.0, 2.0, 2.5, 5.0, 10.0})
-    if (f * mag >= raw) return f * mag;
-  return 10 * mag;
-}
-
-const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
-                         "#9467bd", "#8c564b", "#e377c2", "#17becf"};
-
-}  // namespace
-
 std::string DivergenceStudy::svg() const {
-  // Panels: one per listed variable name, in order of first appearance.
-  std::vector<std::string> panels;
-  for (const Track& t : tracks_)
-    if (std::find(panels.begin(), panels.end(), t.measure->name) == panels.end())
-      panels.push_back(t.measure->name);
-
-  const double width = 960, left = 84, right = 24, plot_w = width - left - right;
-  const double panel_h = 250, plot_h = 190, title_h = 26;
-
-  // Legend: one entry per comparison, wrapped into rows.
-  std::ostringstream legend;
-  double lx = left, ly = 50;
+  plot::Figure figure;
+  figure.title = "Divergence: " + scenario_.name;
+  figure.subtitle = "each point: the largest value of its stretch of steps; o: the maximum";
   for (std::size_t ci = 0; ci < comparisons_.size(); ++ci) {
     const ComparisonPlan& cp = comparisons_[ci];
-    const std::string text = cp.spec->name + " (" + names_[static_cast<std::size_t>(cp.a)] +
-                             " vs " + names_[static_cast<std::size_t>(cp.b)] + ")";
-    const double entry_w = 44 + 7.0 * static_cast<double>(text.size());
-    if (lx > left && lx + entry_w > width - right) {
-      lx = left;
-      ly += 18;
-    }
-    const char* color = kColors[ci % std::size(kColors)];
-    legend << "<line x1=\"" << num(lx) << "\" y1=\"" << num(ly - 4) << "\" x2=\"" << num(lx + 24)
-           << "\" y2=\"" << num(ly - 4) << "\" stroke=\"" << color << "\" stroke-width=\"2.5\"/>\n"
-           << "<text x=\"" << num(lx + 30) << "\" y=\"" << num(ly) << "\">" << xml_escape(text)
-           << "</text>\n";
-    lx += entry_w;
+    figure.legend.push_back({cp.spec->name + " (" + names_[static_cast<std::size_t>(cp.a)] +
+                                 " vs " + names_[static_cast<std::size_t>(cp.b)] + ")",
+                             plot::palette(ci)});
   }
-  const double top = ly + 24;
-  const double height = top + panel_h * static_cast<double>(panels.size()) + 8;
-  const double t0 = static_cast<double>(scenario_.time.start_ns) / 1e9;
-  const double t1 = static_cast<double>(scenario_.time.stop_ns) / 1e9;
+  figure.x_min = static_cast<double>(scenario_.time.start_ns) / 1e9;
+  figure.x_max = static_cast<double>(scenario_.time.stop_ns) / 1e9;
+  figure.x_label = "time [s]";
 
-  std::ostringstream o;
-  o << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-    << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << num(width) << "\" height=\""
-    << num(height) << "\" viewBox=\"0 0 " << num(width) << " " << num(height)
-    << "\" font-family=\"DejaVu Sans, Helvetica, Arial, sans-serif\" font-size=\"12\">\n"
-    << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  o << "<text x=\"" << num(left) << "\" y=\"24\" font-size=\"16\" font-weight=\"bold\">"
-    << xml_escape("Divergence: " + scenario_.name) << "</text>\n";
-  o << "<text x=\"" << num(width - right) << "\" y=\"24\" text-anchor=\"end\" fill=\"#555\">"
-    << "each point: the largest value of its stretch of steps; o: the maximum</text>\n";
-  o << legend.str();
-
-  for (std::size_t pi = 0; pi < panels.size(); ++pi) {
-    const double y0 = top + panel_h * static_cast<double>(pi) + title_h;  // plot area top
-    const Track* first = nullptr;
-    double lo = HUGE_VAL, hi = 0;
-    for (const Track& t : tracks_) {
-      if (t.measure->name != panels[pi]) continue;
-      if (!first) first = &t;
-      for (std::size_t k = 0; k < t.bucket_max.size(); ++k) {
-        const double v = t.bucket_max[k];
-        if (!t.bucket_filled[k] || !std::isfinite(v) || v <= 0) continue;
-        lo = std::min(lo, v);
-        hi = std::max(hi, v);
-      }
+  // One panel per listed variable name, in order of first appearance, with a line per
+  // comparison that lists it.
+  for (const Track& t : tracks_) {
+    const auto same_name = [&](const plot::Panel& p) { return p.name == t.measure->name; };
+    auto panel = std::find_if(figure.panels.begin(), figure.panels.end(), same_name);
+    if (panel == figure.panels.end()) {
+      const Measure& m = *t.measure;
+      plot::Panel p;
+      p.name = m.name;
+      p.what = m.kind == MeasureKind::attitude ? "angle between the two attitudes"
+               : m.kind == MeasureKind::norm   ? "norm of the difference"
+                                               : "absolute difference";
+      if (!m.description.empty()) p.what += " (" + m.description + ")";
+      if (!m.unit.empty()) p.what += " [" + m.unit + "]";
+      p.y = plot::Scale::decades;
+      p.empty_note = "0 throughout";
+      figure.panels.push_back(std::move(p));
+      panel = figure.panels.end() - 1;
     }
-    const Measure& m = *first->measure;
-    // Decades: from the smallest positive value to the largest, at most 16; zeros and what
-    // lies below sit on the floor.
-    int dhi = 0, dlo = -16;
-    const bool any = hi > 0;
-    if (any) {
-      dhi = static_cast<int>(std::ceil(std::log10(hi) - 1e-9));
-      dlo = static_cast<int>(std::floor(std::log10(lo) + 1e-9));
-      if (dhi <= dlo) dhi = dlo + 1;
-      dlo = std::max(dlo, dhi - 16);
-    }
-    const auto ypix = [&](double v) {
-      const double d = (!(v > 0) ? dlo : std::clamp(std::log10(v), double(dlo), double(dhi)));
-      return y0 + plot_h * (dhi - d) / (dhi - dlo);
-    };
-    const auto xpix = [&](double t) { return left + plot_w * (t - t0) / (t1 - t0); };
-
-    std::string what = m.kind == MeasureKind::attitude ? "angle between the two attitudes"
-                       : m.kind == MeasureKind::norm   ? "norm of the difference"
-                                                       : "absolute difference";
-    if (!m.description.empty()) what += " (" + m.description + ")";
-    o << "<text x=\"" << num(left) << "\" y=\"" << num(y0 - 8) << "\" font-size=\"13\">"
-      << "<tspan font-weight=\"bold\">" << xml_escape(m.name)
-      << "</tspan>: " << xml_escape(what + (m.unit.empty() ? "" : " [" + m.unit + "]"))
-      << "</text>\n";
-    if (!any)
-      o << "<text x=\"" << num(width - right - 6) << "\" y=\"" << num(y0 + 16)
-        << "\" text-anchor=\"end\" fill=\"#555\">0 throughout</text>\n";
-
-    // Grid and ticks.
-    const int every = (dhi - dlo + 7) / 8;  // at most about 8 labels
-    for (int d = dlo; d <= dhi; ++d) {
-      const double y = ypix(std::pow(10.0, d));
-      o << "<line x1=\"" << num(left) << "\" y1=\"" << num(y) << "\" x2=\"" << num(left + plot_w)
-        << "\" y2=\"" << num(y) << "\" stroke=\"#e4e4e4\"/>\n";
-      if ((dhi - d) % every == 0)
-        o << "<text x=\"" << num(left - 6) << "\" y=\"" << num(y + 4)
-          << "\" text-anchor=\"end\">10<tspan dy=\"-6\" font-size=\"9\">" << d
-          << "</tspan></text>\n";
-    }
-    const double step = nice_step(t1 - t0, 10);
-    for (double t = std::ceil(t0 / step) * step; t <= t1 + 1e-9 * step; t += step) {
-      const double x = xpix(t);
-      char label[32];
-      std::snprintf(label, sizeof label, "%g", std::fabs(t) < 1e-12 * step ? 0.0 : t);
-      o << "<line x1=\"" << num(x) << "\" y1=\"" << num(y0) << "\" x2=\"" << num(x) << "\" y2=\""
-        << num(y0 + plot_h) << "\" stroke=\"#e4e4e4\"/>\n"
-        << "<text x=\"" << num(x) << "\" y=\"" << num(y0 + plot_h + 16)
-        << "\" text-anchor=\"middle\">" << label << "</text>\n";
-    }
-    o << "<text x=\"" << num(left + plot_w / 2) << "\" y=\"" << num(y0 + plot_h + 32)
-      << "\" text-anchor=\"middle\">time [s]</text>\n";
-    o << "<rect x=\"" << num(left) << "\" y=\"" << num(y0) << "\" width=\"" << num(plot_w)
-      << "\" height=\"" << num(plot_h) << "\" fill=\"none\" stroke=\"#333\"/>\n";
-
-    // One line per comparison, and a mark at its maximum.
-    for (const Track& t : tracks_) {
-      if (t.measure->name != panels[pi]) continue;
-      const char* color = kColors[static_cast<std::size_t>(t.comparison) % std::size(kColors)];
-      // Earlier lines are wider, so one that another covers still shows at its edges.
-      const double line_w =
-          1.2 +
-          0.5 * std::min<double>(4, static_cast<double>(comparisons_.size() - 1 -
-                                                        static_cast<std::size_t>(t.comparison)));
-      o << "<polyline fill=\"none\" stroke=\"" << color << "\" stroke-width=\"" << num(line_w)
-        << "\" stroke-linejoin=\"round\" points=\"";
-      for (std::size_t k = 0; k < t.bucket_max.size(); ++k) {
-        if (!t.bucket_filled[k] || std::isnan(t.bucket_max[k])) continue;
-        o << num(xpix(static_cast<double>(t.bucket_t_ns[k]) / 1e9)) << ","
-          << num(ypix(t.bucket_max[k])) << " ";
-      }
-      o << "\"/>\n";
-      if (t.observed && std::isfinite(t.max))
-        o << "<circle cx=\"" << num(xpix(static_cast<double>(t.max_t_ns) / 1e9)) << "\" cy=\""
-          << num(ypix(t.max)) << "\" r=\"3.5\" fill=\"none\" stroke=\"" << color
-          << "\" stroke-width=\"1.5\"/>\n";
-    }
+    const auto comparison = static_cast<std::size_t>(t.comparison);
+    plot::Line line;
+    line.color = plot::palette(comparison);
+    // Earlier lines are wider, so one that another covers still shows at its edges.
+    line.width =
+        1.2 + 0.5 * std::min<double>(4, static_cast<double>(comparisons_.size() - 1 - comparison));
+    for (std::size_t k = 0; k < t.bucket_max.size(); ++k)
+      if (t.bucket_filled[k])
+        line.points.push_back({static_cast<double>(t.bucket_t_ns[k]) / 1e9, t.bucket_max[k]});
+    if (t.observed && std::isfinite(t.max))
+      line.mark = plot::Point{static_cast<double>(t.max_t_ns) / 1e9, t.max};
+    panel->lines.push_back(std::move(line));
   }
-  o << "</svg>\n";
-  return o.str();
+  return plot::svg(figure);
 }
 
 }  // namespace lifeline::master

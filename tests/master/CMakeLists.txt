@@ -41,3 +41,6 @@ add_dependencies(distributed_test hang_at_fmu crash_at_fmu)
 # Placement: components on named nodes, shared nodes, nodes started by hand, and a run across
 # two network namespaces.
 lifeline_add_test(placement_test SERIAL SOURCES placement_test.cpp DEPENDS lifeline ${LIFELINE_TEST_FMUS})
+
+# Plots as SVG text: where points land, the axes' ticks, the legend's rows.
+lifeline_add_test(plot_test SOURCES plot_test.cpp LIBRARIES lifeline_plot)
