@@ -1,6 +1,6 @@
 // An OpenGL 4.5 core context through EGL. Everything is drawn into framebuffer objects; by
 // default there is no window and no default framebuffer, and the display is chosen as
-// REFERENCE.md 6.1 says: a hardware EGL device first (a device without
+// docs/rendering.md says: a hardware EGL device first (a device without
 // EGL_MESA_device_software, e.g. an NVIDIA GPU on a machine with no X server), then Mesa's
 // surfaceless platform (llvmpipe on a CPU-only machine).
 //
@@ -14,16 +14,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "platform.h"
+
 namespace lifeline::stereo_render {
 
 struct RenderError : std::runtime_error {
   using std::runtime_error::runtime_error;
-};
-
-enum class Platform {
-  automatic,    // a GPU device if there is one, else surfaceless
-  device,       // a hardware EGL device only
-  surfaceless,  // Mesa's surfaceless platform only (software rendering on a CPU machine)
 };
 
 // "auto", "device" or "surfaceless"; throws RenderError for anything else.

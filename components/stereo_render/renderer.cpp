@@ -1,3 +1,6 @@
+// The stereo renderer (see renderer.h). Set-up makes every GL object once; a frame is a pass
+// list: the near shadow map, then per eye the opaque scene and the additive plumes, then the
+// read-back. Each pass is a function of the state it uses.
 #include "renderer.h"
 
 #include <algorithm>
@@ -137,38 +140,70 @@ Mat4d shadow_clip(const Mat4d& unit) {
   return m * unit;
 }
 
+// ---- What set-up makes ----------------------------------------------------------------------
+
+// The four programs: lit for the eyes, depth for the shadow maps, each also skinned (the
+// gloves).
+struct Programs {
+  Program lit, lit_skinned, depth, depth_skinned;
+};
+
+// Every mesh, uploaded once: the rigid ones in one pair of buffers, the skinned gloves in
+// another.
+struct Meshes {
+  GLuint static_vao = 0, static_vbo = 0, static_ibo = 0;
+  GLuint skinned_vao = 0, skinned_vbo = 0, skinned_ibo = 0;
+  Range earth, suit, unit_box, unit_cylinder, unit_sphere, plume, glove[2];
+};
+
+// The station's parts with their levels of detail, and the order a pass draws them in (sorted
+// in place, nearest first: no allocation).
+struct StationLods {
+  std::vector<StationPart> parts;
+  std::vector<int> order;
+  std::vector<double> distance;  // squared, per part, this pass
+};
+
+// What skins the gloves: the hands' models, this frame's pose, the bind pose and the bones.
+struct GloveSkinning {
+  hd::HandModel hands[2] = {hd::make_hand(hd::Side::left), hd::make_hand(hd::Side::right)};
+  hd::HandData posed[2], bind[2];
+  BoneMatrices bones[2];
+};
+
+// Where a frame is drawn: both eyes side by side (colour, reverse-Z float depth), and the
+// shadow maps, [0] near (the body and what is around it, every frame), [1] far (the station,
+// once).
+struct RenderTargets {
+  GLuint frame_fbo = 0, frame_color = 0, frame_depth = 0;
+  GLuint shadow_fbo[2] = {0, 0}, shadow_map[2] = {0, 0};
+};
+
+struct Marker {
+  Vec3d position;
+  double radius;
+  Vec3f color;
+};
+
 }  // namespace
 
 struct StereoRenderer::Gpu {
   GlContext context;
-  Program lit, lit_skinned, depth, depth_skinned;
-  GLuint static_vao = 0, static_vbo = 0, static_ibo = 0;
-  GLuint skinned_vao = 0, skinned_vbo = 0, skinned_ibo = 0;
-  GLuint frame_fbo = 0, frame_color = 0, frame_depth = 0;
-  GLuint shadow_fbo[2] = {0, 0}, shadow_map[2] = {0, 0};
-
-  std::vector<StationPart> station;
-  std::vector<int> order;        // station parts, nearest first
-  std::vector<double> distance;  // squared, per part, this pass
-  Range earth, suit, unit_box, unit_cylinder, unit_sphere, plume, glove[2];
-  struct Marker {
-    Vec3d position;
-    double radius;
-    Vec3f color;
-  };
+  Programs programs;
+  Meshes meshes;
+  StationLods station;
+  GloveSkinning gloves;
+  RenderTargets targets;
   std::vector<Marker> markers;
-
-  hd::HandModel hands[2] = {hd::make_hand(hd::Side::left), hd::make_hand(hd::Side::right)};
-  hd::HandData posed[2], bind[2];
-  BoneMatrices bones[2];
-  Vec3d eye_point, chest;      // LCS
-  Mat4d far_shadow_unit;       // WCS -> far shadow map (static: the station does not move)
-  Vec3d near_shadow_origin{};  // render origin the near map was made for
+  Vec3d eye_point, chest;  // LCS
+  Mat4d far_shadow_unit;   // WCS -> far shadow map (static: the station does not move)
 
   explicit Gpu(const RenderSettings& s, const WindowSpec* window) : context(s.platform, window) {}
 };
 
 namespace {
+
+// ---- Set-up ---------------------------------------------------------------------------------
 
 // Appends a mesh to CPU-side arrays and returns where it will be.
 template <class V>
@@ -212,6 +247,88 @@ void upload(GLuint& vao, GLuint& vbo, GLuint& ibo, const std::vector<V>& vertice
   }
 }
 
+void make_programs(Programs& p) {
+  p.lit.id = program("", shaders::kFragment, "lit");
+  p.lit_skinned.id = program("#define SKINNED 1\n", shaders::kFragment, "skinned lit");
+  p.depth.id = program("", shaders::kDepthFragment, "shadow depth");
+  p.depth_skinned.id = program("#define SKINNED 1\n", shaders::kDepthFragment, "skinned depth");
+  for (Program* each : {&p.lit, &p.lit_skinned, &p.depth, &p.depth_skinned}) each->locate();
+}
+
+// Every rigid mesh the settings draw, in one pair of buffers; `round`: segments around round
+// shapes.
+void upload_rigid_meshes(const RenderSettings& settings, bool full, int round, Meshes& meshes,
+                         StationLods& station) {
+  std::vector<Vertex> vertices;
+  std::vector<std::uint32_t> indices;
+  const Vec3f white(1, 1, 1);
+  meshes.unit_box = stage(vertices, indices, box(Vec3f::Ones(), white));
+  meshes.unit_cylinder = stage(vertices, indices, cylinder(1, 1, round, white));
+  meshes.unit_sphere = stage(vertices, indices, sphere(1, round, white));
+  {
+    // The plume: a cone whose glow fades from the nozzle (the apex, z = 1) to nothing at its
+    // open end, so that additive blending draws a soft jet rather than a solid disc.
+    Mesh plume = cone(1, 1, 16, white);
+    for (Vertex& v : plume.vertices)
+      for (float& c : v.color) c = v.position[2] * v.position[2];
+    meshes.plume = stage(vertices, indices, plume);
+  }
+  if (settings.earth) meshes.earth = stage(vertices, indices, build_earth(full ? 256 : 64));
+  if (settings.cosmonaut) meshes.suit = stage(vertices, indices, build_suit_and_jetpack(round));
+  if (settings.station)
+    for (const LodPart& part : build_station()) {
+      StationPart p{part.center.cast<double>(), part.radius, {}};
+      for (const Mesh& lod : part.lods) p.lods.push_back(stage(vertices, indices, lod));
+      station.parts.push_back(std::move(p));
+    }
+  upload(meshes.static_vao, meshes.static_vbo, meshes.static_ibo, vertices, indices, false);
+  station.distance.assign(station.parts.size(), 0.0);
+  for (std::size_t i = 0; i < station.parts.size(); ++i)
+    station.order.push_back(static_cast<int>(i));
+}
+
+void upload_gloves(int round, Meshes& meshes, GloveSkinning& gloves) {
+  std::vector<SkinnedVertex> skinned;
+  std::vector<std::uint32_t> skinned_indices;
+  for (int h = 0; h < 2; ++h) {
+    const Glove glove = make_glove(h == 0 ? hd::Side::left : hd::Side::right, round);
+    meshes.glove[h] = stage(skinned, skinned_indices, glove.mesh);
+    gloves.bind[h] = glove.bind;
+  }
+  upload(meshes.skinned_vao, meshes.skinned_vbo, meshes.skinned_ibo, skinned, skinned_indices,
+         true);
+}
+
+// The frame (both eyes side by side in one colour buffer, a float depth for reverse-Z) and
+// the two shadow maps, shadow_size px square.
+void make_render_targets(int frame_width, int frame_height, int shadow_size, RenderTargets& t) {
+  glCreateFramebuffers(1, &t.frame_fbo);
+  glCreateRenderbuffers(1, &t.frame_color);
+  glCreateRenderbuffers(1, &t.frame_depth);
+  glNamedRenderbufferStorage(t.frame_color, GL_RGBA8, frame_width, frame_height);
+  glNamedRenderbufferStorage(t.frame_depth, GL_DEPTH_COMPONENT32F, frame_width, frame_height);
+  glNamedFramebufferRenderbuffer(t.frame_fbo, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, t.frame_color);
+  glNamedFramebufferRenderbuffer(t.frame_fbo, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, t.frame_depth);
+  if (glCheckNamedFramebufferStatus(t.frame_fbo, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+    throw RenderError("the stereo framebuffer is incomplete at " + std::to_string(frame_width) +
+                      " x " + std::to_string(frame_height));
+  for (int i = 0; i < 2; ++i) {
+    glCreateTextures(GL_TEXTURE_2D, 1, &t.shadow_map[i]);
+    glTextureStorage2D(t.shadow_map[i], 1, GL_DEPTH_COMPONENT32F, shadow_size, shadow_size);
+    glTextureParameteri(t.shadow_map[i], GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTextureParameteri(t.shadow_map[i], GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTextureParameteri(t.shadow_map[i], GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTextureParameteri(t.shadow_map[i], GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glTextureParameteri(t.shadow_map[i], GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
+    glTextureParameteri(t.shadow_map[i], GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
+    glCreateFramebuffers(1, &t.shadow_fbo[i]);
+    glNamedFramebufferTexture(t.shadow_fbo[i], GL_DEPTH_ATTACHMENT, t.shadow_map[i], 0);
+    glNamedFramebufferDrawBuffer(t.shadow_fbo[i], GL_NONE);
+    if (glCheckNamedFramebufferStatus(t.shadow_fbo[i], GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      throw RenderError("a shadow framebuffer is incomplete");
+  }
+}
+
 void draw(const Range& r, std::size_t& triangles) {
   glDrawElementsBaseVertex(GL_TRIANGLES, r.count, GL_UNSIGNED_INT,
                            reinterpret_cast<const void*>(r.first_index * sizeof(std::uint32_t)),
@@ -222,6 +339,379 @@ void draw(const Range& r, std::size_t& triangles) {
 void set_model(const Program& p, const Mat4d& m) {
   const Mat4f f = to_float(m);
   glProgramUniformMatrix4fv(p.id, p.model, 1, GL_FALSE, f.data());
+}
+
+void set_tint(const Program& p, const Vec3f& color) {
+  if (p.tint >= 0) glProgramUniform4f(p.id, p.tint, color.x(), color.y(), color.z(), 1);
+}
+
+// The far shadow map holds the station alone, seen from the sun: neither moves, so it is drawn
+// once, at set-up. Returns the map's projection (WCS -> [0, 1]^3) and sets the lit programs'
+// depth offsets for both maps. (The cosmonaut's own shadows come from the near map.)
+Mat4d draw_far_shadow_map(const Vec3d& sun, const StationLods& station, const Meshes& meshes,
+                          Programs& programs, const RenderTargets& targets, int shadow_size) {
+  Vec3d lo = Vec3d::Constant(1e30), hi = Vec3d::Constant(-1e30);
+  for (const StationPart& p : station.parts) {
+    lo = lo.cwiseMin(p.center - Vec3d::Constant(p.radius));
+    hi = hi.cwiseMax(p.center + Vec3d::Constant(p.radius));
+  }
+  const Vec3d centre = station.parts.empty() ? Vec3d::Zero() : Vec3d(0.5 * (lo + hi));
+  const double extent = station.parts.empty() ? 1.0 : 0.5 * (hi - lo).norm();
+  const Mat4d far_unit = sun_projection(sun, centre, extent, extent);
+  const float offsets[2] = {static_cast<float>(1.5 * 2 * kNearShadowHalf / shadow_size),
+                            static_cast<float>(1.5 * 2 * extent / shadow_size)};
+  for (Program* p : {&programs.lit, &programs.lit_skinned})
+    glProgramUniform1fv(p->id, p->shadow_offset, 2, offsets);
+  glBindFramebuffer(GL_FRAMEBUFFER, targets.shadow_fbo[1]);
+  glViewport(0, 0, shadow_size, shadow_size);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glClearDepth(1.0);
+  glClear(GL_DEPTH_BUFFER_BIT);
+  const Program& depth = programs.depth;
+  glUseProgram(depth.id);
+  glBindVertexArray(meshes.static_vao);
+  const Mat4f far_clip = to_float(shadow_clip(far_unit));
+  glProgramUniformMatrix4fv(depth.id, depth.view_projection, 1, GL_FALSE, far_clip.data());
+  set_model(depth, Mat4d::Identity());
+  std::size_t ignored = 0;
+  for (const StationPart& p : station.parts)
+    draw(p.lods[std::min<std::size_t>(1, p.lods.size() - 1)], ignored);
+  return far_unit;
+}
+
+// ---- A frame --------------------------------------------------------------------------------
+
+// What every pass of one frame uses: the body's pose in the render world (its origin at the
+// body, so that float coordinates stay small near it), the hands' joints, the panel at its
+// readings, the sun and its two shadow maps, the plumes' levels.
+struct FramePose {
+  Vec3d origin;                           // WCS: where the render world's origin is
+  Mat3d body_rotation;                    // LCS -> WCS
+  Mat4d body;                             // LCS -> render world
+  Mat4d chest;                            // CCS -> render world
+  const hd::JointVector* hand_joints[2];  // left, right: q[1..21]
+  hd::PanelPose panel;
+  Vec3d sun;                      // toward the sun, unit
+  Mat4d near_shadow, far_shadow;  // render world -> each map's [0, 1]^3
+  std::array<float, 24> plumes;   // each thruster's level, 0..1
+};
+
+// One eye's camera.
+struct EyeView {
+  EyePose pose;
+  Frustum frustum;
+  Mat4d view;  // render world -> eye
+  Mat4f view_projection;
+  double pixels_per_radian;
+  int viewport_x;  // its half of the frame
+};
+
+// What drawing the scene needs, whichever pass draws it, and the triangle count it adds to.
+struct Scene {
+  const RenderSettings& settings;
+  Detail detail;
+  const Meshes& meshes;
+  StationLods& station;
+  const GloveSkinning& gloves;
+  const FramePose& frame;
+  std::size_t& triangles;
+};
+
+// The station parts the near shadow map covers (render world, bounding spheres).
+struct InNearShadowBox {
+  bool operator()(const Vec3d& c, double r) const {
+    return (c.cwiseAbs() - Vec3d::Constant(r)).maxCoeff() < 2.0 * kNearShadowHalf;
+  }
+};
+
+// A bounding sphere (render world) against an eye frustum's four sides and its near plane.
+struct InFrustum {
+  const EyeView& eye;
+  double near;
+  bool operator()(const Vec3d& c, double r) const {
+    const Frustum& f = eye.frustum;
+    const double sides[4][3] = {
+        {1, 0, -f.left}, {-1, 0, -f.right}, {0, 1, -f.down}, {0, -1, -f.up}};
+    const Vec3d v = (eye.view * c.homogeneous()).head<3>();
+    if (-v.z() < near - r) return false;
+    for (const auto& n : sides)
+      if ((n[0] * v.x() + n[1] * v.y() + n[2] * v.z()) / std::sqrt(1 + n[2] * n[2] + 0.0) < -r)
+        return false;
+    return true;
+  }
+};
+
+// Unit shapes stretched onto the capsules and boxes of CCS (the arms, the panel).
+struct ChestShapes {
+  const Program& program;
+  const Scene& scene;
+
+  void capsule(const hd::Capsule& c, const Vec3f& color) const {
+    set_tint(program, color);
+    const Eigen::Affine3d a = along(c.a.cast<float>(), c.b.cast<float>()).cast<double>();
+    Mat4d m = a.matrix();
+    m.topLeftCorner<3, 3>() *= Vec3d(c.radius, c.radius, (c.b - c.a).norm()).asDiagonal();
+    set_model(program, scene.frame.chest * m);
+    draw(scene.meshes.unit_cylinder, scene.triangles);
+    for (const Vec3d& end : {c.a, c.b}) {
+      Mat4d cap = translation(end);
+      cap.topLeftCorner<3, 3>() *= c.radius;
+      set_model(program, scene.frame.chest * cap);
+      draw(scene.meshes.unit_sphere, scene.triangles);
+    }
+  }
+  void box(const hd::Box& b, const Vec3f& color) const {
+    Mat4d m = Mat4d::Identity();
+    m.topLeftCorner<3, 3>() = b.rotation * b.half.asDiagonal();
+    m.topRightCorner<3, 1>() = b.center;
+    set_model(program, scene.frame.chest * m);
+    set_tint(program, color);
+    draw(scene.meshes.unit_box, scene.triangles);
+  }
+};
+
+FramePose pose_frame(const ViewState& state, const RenderSettings& settings, const Vec3d& chest,
+                     const Mat4d& far_shadow_unit, GloveSkinning& gloves) {
+  FramePose frame;
+  frame.body_rotation = state.q.normalized().toRotationMatrix();
+  frame.origin = state.r;
+  frame.body = rigid(frame.body_rotation, state.r - frame.origin);
+  frame.chest = frame.body * translation(chest);
+  frame.hand_joints[0] = &state.left;
+  frame.hand_joints[1] = &state.right;
+  if (settings.hands)
+    for (int h = 0; h < 2; ++h) {
+      gloves.posed[h].q = *frame.hand_joints[h];
+      hd::forward_kinematics(gloves.hands[h], gloves.posed[h]);
+      bone_matrices(gloves.hands[h], gloves.posed[h], gloves.bind[h], gloves.bones[h]);
+    }
+  const hd::PanelParameters& panel = hd::safer_hand_controller();
+  frame.panel = hd::panel_pose(panel, hd::panel_coordinates(panel, state.panel));
+  frame.sun = settings.sun.normalized();
+  // The near shadow map: a 3 m box around the body, everything in it, from the sun.
+  frame.near_shadow = sun_projection(frame.sun, Vec3d::Zero(), kNearShadowHalf, 20.0);
+  frame.far_shadow = far_shadow_unit * translation(frame.origin);
+  frame.plumes =
+      thruster_levels(state.force.cast<float>(), state.torque.cast<float>(),
+                      static_cast<float>(settings.thrust), static_cast<float>(settings.torque_max));
+  return frame;
+}
+
+EyeView eye_view(const ViewState& state, const FramePose& frame, const RenderSettings& settings,
+                 const Vec3d& eye_point, Eye which) {
+  EyeView e;
+  const Mat3d head = head_rotation(state.yaw, state.pitch, state.roll);
+  e.pose = eye_pose(state.r, frame.body_rotation, eye_point, head, settings.ipd, which);
+  e.frustum = eye_frustum(settings.fov, which);
+  e.view = view_matrix(e.pose, frame.origin);
+  e.view_projection = to_float(projection(e.frustum, settings.near) * e.view);
+  e.pixels_per_radian = settings.height / (std::atan(e.frustum.down) + std::atan(e.frustum.up));
+  e.viewport_x = which == Eye::left ? 0 : settings.width;
+  return e;
+}
+
+// ---- The scene's parts, nearest first, so that llvmpipe's early depth test rejects what they
+// hide (the renderer is fill-bound on a CPU).
+
+void draw_gloves(const Scene& scene, const Program& skinned) {
+  glUseProgram(skinned.id);
+  glBindVertexArray(scene.meshes.skinned_vao);
+  set_model(skinned, scene.frame.chest);
+  for (int h = 0; h < 2; ++h) {
+    glProgramUniformMatrix4fv(skinned.id, skinned.bones, 16, GL_FALSE,
+                              scene.gloves.bones[h][0].data());
+    draw(scene.meshes.glove[h], scene.triangles);
+  }
+}
+
+// The suit's arms, to the gloves (cosmonaut.h).
+void draw_arms(const ChestShapes& shapes) {
+  for (int h = 0; h < 2; ++h) {
+    const ArmPose arm = arm_pose(h == 1, shapes.scene.frame.hand_joints[h]->head<3>());
+    shapes.capsule({arm.shoulder, arm.elbow, kUpperArmRadius}, kSuitColor);
+    shapes.capsule({arm.elbow, arm.cuff, kForearmRadius}, kSuitColor);
+  }
+  set_tint(shapes.program, Vec3f(1, 1, 1));
+}
+
+// The hand controller at its readings.
+void draw_panel(const ChestShapes& shapes) {
+  const hd::PanelPose& pose = shapes.scene.frame.panel;
+  shapes.box(pose.box[hd::kHousing], Vec3f(0.35, 0.36, 0.38));
+  shapes.capsule(pose.capsule[hd::kPwrLever], Vec3f(0.85, 0.15, 0.1));
+  shapes.capsule(pose.capsule[hd::kModeLever], Vec3f(0.15, 0.35, 0.85));
+  shapes.box(pose.box[hd::kRtrnCap], Vec3f(0.95, 0.8, 0.1));
+  shapes.capsule(pose.capsule[hd::kGrip], Vec3f(0.12, 0.12, 0.12));
+  shapes.box(pose.box[hd::kAahCap], Vec3f(0.1, 0.8, 0.2));
+  set_tint(shapes.program, Vec3f(1, 1, 1));
+}
+
+// The station front to back, each visible part at the level of detail its projected size
+// (px, at `pixels_per_radian` from `viewpoint`, WCS) asks for.
+template <class Visible>
+void draw_station(const Scene& scene, const Program& p, const Vec3d& viewpoint,
+                  double pixels_per_radian, const Visible& visible) {
+  StationLods& station = scene.station;
+  const Vec3d& origin = scene.frame.origin;
+  set_model(p, translation(-origin));
+  const bool full = scene.detail == Detail::full;
+  const int finest = full ? 0 : 1;
+  for (std::size_t i = 0; i < station.order.size(); ++i)
+    station.distance[i] = (station.parts[i].center - viewpoint).squaredNorm();
+  std::sort(station.order.begin(), station.order.end(),
+            [&](int a, int b) { return station.distance[a] < station.distance[b]; });
+  for (const int index : station.order) {
+    const StationPart& part = station.parts[index];
+    const Vec3d c = part.center - origin;
+    if (!visible(c, part.radius)) continue;
+    const double distance = std::max((part.center - viewpoint).norm(), 1e-3);
+    const double size = part.radius / distance * pixels_per_radian;  // projected radius, px
+    // Light detail keeps the middle level for what is close and big in view.
+    int lod = full ? (size > 400 ? 0 : size > 60 ? 1 : 2) : (size > 250 ? 1 : 2);
+    lod = std::clamp(lod, finest, static_cast<int>(part.lods.size()) - 1);
+    draw(part.lods[lod], scene.triangles);
+  }
+}
+
+// Everything that casts or receives light, with program p (lit or depth) and its skinned
+// twin.
+template <class Visible>
+void draw_scene(const Scene& scene, const Program& p, const Program& skinned,
+                const Vec3d& viewpoint, double pixels_per_radian, const Visible& visible) {
+  const RenderSettings& settings = scene.settings;
+  if (settings.hands) draw_gloves(scene, skinned);
+  glUseProgram(p.id);
+  glBindVertexArray(scene.meshes.static_vao);
+  const ChestShapes shapes{p, scene};
+  if (settings.cosmonaut && settings.hands) draw_arms(shapes);
+  if (settings.panel) draw_panel(shapes);
+  if (settings.cosmonaut) {
+    set_model(p, scene.frame.body);
+    draw(scene.meshes.suit, scene.triangles);
+  }
+  if (!scene.station.parts.empty()) draw_station(scene, p, viewpoint, pixels_per_radian, visible);
+}
+
+// ---- The passes -----------------------------------------------------------------------------
+
+// The near shadow map: the scene around the body, from the sun, into shadow_fbo[0].
+void shadow_pass(const Scene& scene, const Programs& programs, const RenderTargets& targets,
+                 int shadow_size, const Vec3d& body_position) {
+  glBindFramebuffer(GL_FRAMEBUFFER, targets.shadow_fbo[0]);
+  glViewport(0, 0, shadow_size, shadow_size);
+  glDisable(GL_BLEND);
+  glDepthMask(GL_TRUE);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glClearDepth(1.0);
+  glClear(GL_DEPTH_BUFFER_BIT);
+  const Mat4f clip = to_float(shadow_clip(scene.frame.near_shadow));
+  for (const Program* p : {&programs.depth, &programs.depth_skinned})
+    glProgramUniformMatrix4fv(p->id, p->view_projection, 1, GL_FALSE, clip.data());
+  draw_scene(scene, programs.depth, programs.depth_skinned, body_position, 100.0,
+             InNearShadowBox{});
+}
+
+// Clears the frame (reverse-Z: depth 0 is infinitely far) and gives the lit programs what
+// both eyes share: the shadow maps, the sun and the zenith.
+void begin_eyes(const FramePose& frame, Programs& programs, const RenderTargets& targets,
+                int frame_width, int frame_height) {
+  glBindFramebuffer(GL_FRAMEBUFFER, targets.frame_fbo);
+  glViewport(0, 0, frame_width, frame_height);
+  glClearColor(0, 0, 0, 1);
+  glClearDepth(0.0);
+  glDepthMask(GL_TRUE);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glDepthFunc(GL_GREATER);
+  glBindTextureUnit(0, targets.shadow_map[0]);
+  glBindTextureUnit(1, targets.shadow_map[1]);
+  const Mat4f shadows[2] = {to_float(frame.near_shadow), to_float(frame.far_shadow)};
+  const Vec3f sun_f = frame.sun.cast<float>();
+  const Vec3f zenith_f(1, 0, 0);
+  for (const Program* p : {&programs.lit, &programs.lit_skinned}) {
+    glProgramUniformMatrix4fv(p->id, p->shadow, 2, GL_FALSE, shadows[0].data());
+    glProgramUniform3fv(p->id, p->sun, 1, sun_f.data());
+    glProgramUniform3fv(p->id, p->zenith, 1, zenith_f.data());
+    glProgramUniform1i(p->id, p->mode, 0);
+    glProgramUniform4f(p->id, p->tint, 1, 1, 1, 1);
+  }
+}
+
+// One eye's opaque scene: the lit scene, then the Earth behind everything (a far depth: most
+// of its hidden fragments fail early), then the markers, unlit.
+void opaque_pass(const Scene& scene, const Programs& programs, const EyeView& eye,
+                 const std::vector<Marker>& markers) {
+  const RenderSettings& settings = scene.settings;
+  const Vec3d& origin = scene.frame.origin;
+  glViewport(eye.viewport_x, 0, settings.width, settings.height);
+  const Vec3f eye_f = (eye.pose.position - origin).cast<float>();
+  for (const Program* p : {&programs.lit, &programs.lit_skinned}) {
+    glProgramUniformMatrix4fv(p->id, p->view_projection, 1, GL_FALSE, eye.view_projection.data());
+    glProgramUniform3fv(p->id, p->eye, 1, eye_f.data());
+  }
+  draw_scene(scene, programs.lit, programs.lit_skinned, eye.pose.position, eye.pixels_per_radian,
+             InFrustum{eye, settings.near});
+  const Program& lit = programs.lit;
+  if (settings.earth) {
+    glUseProgram(lit.id);
+    glBindVertexArray(scene.meshes.static_vao);
+    glProgramUniform1i(lit.id, lit.mode, 2);
+    set_model(lit, translation(-origin));
+    draw(scene.meshes.earth, scene.triangles);
+    glProgramUniform1i(lit.id, lit.mode, 0);
+  }
+  glUseProgram(lit.id);
+  glBindVertexArray(scene.meshes.static_vao);
+  glProgramUniform1i(lit.id, lit.mode, 1);
+  for (const Marker& m : markers) {
+    Mat4d t = translation(m.position - origin);
+    t.topLeftCorner<3, 3>() *= m.radius;
+    set_model(lit, t);
+    glProgramUniform4f(lit.id, lit.tint, m.color.x(), m.color.y(), m.color.z(), 1);
+    draw(scene.meshes.unit_sphere, scene.triangles);
+  }
+}
+
+// One eye's thruster plumes, last: additive, tested against depth but not writing it. Leaves
+// the lit program lit and untinted.
+void plume_pass(const Scene& scene, const Program& lit) {
+  if (scene.settings.cosmonaut) {
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_ONE, GL_ONE);
+    glDepthMask(GL_FALSE);
+    glDisable(GL_CULL_FACE);
+    const auto& thrusters = safer_thrusters();
+    const std::array<float, 24>& plumes = scene.frame.plumes;
+    for (int i = 0; i < 24; ++i) {
+      if (plumes[i] <= 0.0f) continue;
+      const Vec3d nozzle = thrusters[i].position.cast<double>();
+      const Vec3d jet = thrusters[i].direction.cast<double>();
+      const double length = 0.25 + 0.35 * plumes[i];
+      // A cone with its apex at the nozzle, widening along the jet.
+      const Eigen::Affine3d a =
+          along((nozzle + jet * length).cast<float>(), nozzle.cast<float>()).cast<double>();
+      Mat4d m = a.matrix();
+      m.topLeftCorner<3, 3>() *= Vec3d(0.2 * length, 0.2 * length, length).asDiagonal();
+      set_model(lit, scene.frame.body * m);
+      const float level = 0.8f * plumes[i];
+      glProgramUniform4f(lit.id, lit.tint, 0.55f * level, 0.7f * level, level, 1);
+      draw(scene.meshes.plume, scene.triangles);
+    }
+    glEnable(GL_CULL_FACE);
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
+  }
+  glProgramUniform1i(lit.id, lit.mode, 0);
+  glProgramUniform4f(lit.id, lit.tint, 1, 1, 1, 1);
+}
+
+// The finished frame into `pixels`, and into the window if there is one.
+void read_back(GlContext& context, const RenderTargets& targets, int frame_width, int frame_height,
+               std::vector<std::uint8_t>& pixels) {
+  glReadPixels(0, 0, frame_width, frame_height, GL_RGBA, GL_UNSIGNED_BYTE, pixels.data());
+  context.present(targets.frame_fbo, frame_width, frame_height);
+  check_gl("drawing a frame");  // cheap: glGetError does not wait for the GPU
 }
 
 }  // namespace
@@ -245,120 +735,27 @@ StereoRenderer::StereoRenderer(const RenderSettings& settings) : settings_(setti
             : g.context.software()                ? Detail::light
                                                   : Detail::full;
 
-  g.lit.id = program("", shaders::kFragment, "lit");
-  g.lit_skinned.id = program("#define SKINNED 1\n", shaders::kFragment, "skinned lit");
-  g.depth.id = program("", shaders::kDepthFragment, "shadow depth");
-  g.depth_skinned.id = program("#define SKINNED 1\n", shaders::kDepthFragment, "skinned depth");
-  for (Program* p : {&g.lit, &g.lit_skinned, &g.depth, &g.depth_skinned}) p->locate();
-
-  // Every mesh, once.
-  std::vector<Vertex> vertices;
-  std::vector<std::uint32_t> indices;
+  make_programs(g.programs);
   const bool full = detail_ == Detail::full;
   const int round = full ? 48 : 16;  // segments around round shapes
-  const Vec3f white(1, 1, 1);
-  g.unit_box = stage(vertices, indices, box(Vec3f::Ones(), white));
-  g.unit_cylinder = stage(vertices, indices, cylinder(1, 1, round, white));
-  g.unit_sphere = stage(vertices, indices, sphere(1, round, white));
-  {
-    // The plume: a cone whose glow fades from the nozzle (the apex, z = 1) to nothing at its
-    // open end, so that additive blending draws a soft jet rather than a solid disc.
-    Mesh plume = cone(1, 1, 16, white);
-    for (Vertex& v : plume.vertices)
-      for (float& c : v.color) c = v.position[2] * v.position[2];
-    g.plume = stage(vertices, indices, plume);
-  }
-  if (settings_.earth) g.earth = stage(vertices, indices, build_earth(full ? 256 : 64));
-  if (settings_.cosmonaut) g.suit = stage(vertices, indices, build_suit_and_jetpack(round));
-  if (settings_.station)
-    for (const LodPart& part : build_station()) {
-      StationPart p{part.center.cast<double>(), part.radius, {}};
-      for (const Mesh& lod : part.lods) p.lods.push_back(stage(vertices, indices, lod));
-      g.station.push_back(std::move(p));
-    }
-  upload(g.static_vao, g.static_vbo, g.static_ibo, vertices, indices, false);
-  g.distance.assign(g.station.size(), 0.0);
-  for (std::size_t i = 0; i < g.station.size(); ++i) g.order.push_back(static_cast<int>(i));
-
-  std::vector<SkinnedVertex> skinned;
-  std::vector<std::uint32_t> skinned_indices;
-  for (int h = 0; h < 2; ++h) {
-    const Glove glove = make_glove(h == 0 ? hd::Side::left : hd::Side::right, round);
-    g.glove[h] = stage(skinned, skinned_indices, glove.mesh);
-    g.bind[h] = glove.bind;
-  }
-  upload(g.skinned_vao, g.skinned_vbo, g.skinned_ibo, skinned, skinned_indices, true);
+  upload_rigid_meshes(settings_, full, round, g.meshes, g.station);
+  upload_gloves(round, g.meshes, g.gloves);
   g.eye_point = eye_point().cast<double>();
   g.chest = chest_origin().cast<double>();
-
-  // The frame: both eyes side by side in one colour buffer, a float depth for reverse-Z.
-  glCreateFramebuffers(1, &g.frame_fbo);
-  glCreateRenderbuffers(1, &g.frame_color);
-  glCreateRenderbuffers(1, &g.frame_depth);
-  glNamedRenderbufferStorage(g.frame_color, GL_RGBA8, frame_width(), frame_height());
-  glNamedRenderbufferStorage(g.frame_depth, GL_DEPTH_COMPONENT32F, frame_width(), frame_height());
-  glNamedFramebufferRenderbuffer(g.frame_fbo, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, g.frame_color);
-  glNamedFramebufferRenderbuffer(g.frame_fbo, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, g.frame_depth);
-  if (glCheckNamedFramebufferStatus(g.frame_fbo, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-    throw RenderError("the stereo framebuffer is incomplete at " + std::to_string(frame_width()) +
-                      " x " + std::to_string(frame_height()));
 
   shadow_size_ = settings_.shadow_size > 0 ? std::max(256, settings_.shadow_size)
                  : g.context.software()    ? 1024
                                            : 2048;
-  const int shadow_size = shadow_size_;
-  for (int i = 0; i < 2; ++i) {
-    glCreateTextures(GL_TEXTURE_2D, 1, &g.shadow_map[i]);
-    glTextureStorage2D(g.shadow_map[i], 1, GL_DEPTH_COMPONENT32F, shadow_size, shadow_size);
-    glTextureParameteri(g.shadow_map[i], GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-    glTextureParameteri(g.shadow_map[i], GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    glTextureParameteri(g.shadow_map[i], GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    glTextureParameteri(g.shadow_map[i], GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-    glTextureParameteri(g.shadow_map[i], GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
-    glTextureParameteri(g.shadow_map[i], GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
-    glCreateFramebuffers(1, &g.shadow_fbo[i]);
-    glNamedFramebufferTexture(g.shadow_fbo[i], GL_DEPTH_ATTACHMENT, g.shadow_map[i], 0);
-    glNamedFramebufferDrawBuffer(g.shadow_fbo[i], GL_NONE);
-    if (glCheckNamedFramebufferStatus(g.shadow_fbo[i], GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-      throw RenderError("a shadow framebuffer is incomplete");
-  }
+  make_render_targets(frame_width(), frame_height(), shadow_size_, g.targets);
   glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
   glEnable(GL_CULL_FACE);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  for (Program* p : {&g.lit, &g.lit_skinned}) {
+  for (Program* p : {&g.programs.lit, &g.programs.lit_skinned}) {
     glProgramUniform1i(p->id, p->shadow_near, 0);
     glProgramUniform1i(p->id, p->shadow_far, 1);
   }
-
-  // The far shadow map holds the station alone, seen from the sun: neither moves, so it is
-  // drawn once here. (The cosmonaut's own shadows come from the near map.)
-  const Vec3d sun = settings_.sun.normalized();
-  Vec3d lo = Vec3d::Constant(1e30), hi = Vec3d::Constant(-1e30);
-  for (const StationPart& p : g.station) {
-    lo = lo.cwiseMin(p.center - Vec3d::Constant(p.radius));
-    hi = hi.cwiseMax(p.center + Vec3d::Constant(p.radius));
-  }
-  const Vec3d centre = g.station.empty() ? Vec3d::Zero() : Vec3d(0.5 * (lo + hi));
-  const double extent = g.station.empty() ? 1.0 : 0.5 * (hi - lo).norm();
-  g.far_shadow_unit = sun_projection(sun, centre, extent, extent);
-  const float offsets[2] = {static_cast<float>(1.5 * 2 * kNearShadowHalf / shadow_size),
-                            static_cast<float>(1.5 * 2 * extent / shadow_size)};
-  for (Program* p : {&g.lit, &g.lit_skinned})
-    glProgramUniform1fv(p->id, p->shadow_offset, 2, offsets);
-  glBindFramebuffer(GL_FRAMEBUFFER, g.shadow_fbo[1]);
-  glViewport(0, 0, shadow_size, shadow_size);
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LESS);
-  glClearDepth(1.0);
-  glClear(GL_DEPTH_BUFFER_BIT);
-  glUseProgram(g.depth.id);
-  glBindVertexArray(g.static_vao);
-  const Mat4f far_clip = to_float(shadow_clip(g.far_shadow_unit));
-  glProgramUniformMatrix4fv(g.depth.id, g.depth.view_projection, 1, GL_FALSE, far_clip.data());
-  set_model(g.depth, Mat4d::Identity());
-  std::size_t ignored = 0;
-  for (const StationPart& p : g.station)
-    draw(p.lods[std::min<std::size_t>(1, p.lods.size() - 1)], ignored);
+  g.far_shadow_unit = draw_far_shadow_map(settings_.sun.normalized(), g.station, g.meshes,
+                                          g.programs, g.targets, shadow_size_);
   check_gl("setting up the renderer");
   pixels_.assign(static_cast<std::size_t>(frame_width()) * frame_height() * 4, 0);
 }
@@ -371,16 +768,20 @@ StereoRenderer::~StereoRenderer() {
   } catch (const RenderError&) {
     return;
   }
-  for (Program* p : {&g.lit, &g.lit_skinned, &g.depth, &g.depth_skinned}) glDeleteProgram(p->id);
-  const GLuint vaos[] = {g.static_vao, g.skinned_vao};
+  Programs& p = g.programs;
+  for (Program* each : {&p.lit, &p.lit_skinned, &p.depth, &p.depth_skinned})
+    glDeleteProgram(each->id);
+  const Meshes& m = g.meshes;
+  const GLuint vaos[] = {m.static_vao, m.skinned_vao};
   glDeleteVertexArrays(2, vaos);
-  const GLuint buffers[] = {g.static_vbo, g.static_ibo, g.skinned_vbo, g.skinned_ibo};
+  const GLuint buffers[] = {m.static_vbo, m.static_ibo, m.skinned_vbo, m.skinned_ibo};
   glDeleteBuffers(4, buffers);
-  glDeleteFramebuffers(1, &g.frame_fbo);
-  glDeleteFramebuffers(2, g.shadow_fbo);
-  const GLuint renderbuffers[] = {g.frame_color, g.frame_depth};
+  RenderTargets& t = g.targets;
+  glDeleteFramebuffers(1, &t.frame_fbo);
+  glDeleteFramebuffers(2, t.shadow_fbo);
+  const GLuint renderbuffers[] = {t.frame_color, t.frame_depth};
   glDeleteRenderbuffers(2, renderbuffers);
-  glDeleteTextures(2, g.shadow_map);
+  glDeleteTextures(2, t.shadow_map);
 }
 
 const GlContext& StereoRenderer::context() const {
@@ -396,233 +797,21 @@ EyePose StereoRenderer::eye(const ViewState& s, Eye which) const {
                   head_rotation(s.yaw, s.pitch, s.roll), settings_.ipd, which);
 }
 
-const std::vector<std::uint8_t>& StereoRenderer::render(const ViewState& s) {
+// The pass list: the near shadow map, each eye's opaque scene and plumes, the read-back.
+const std::vector<std::uint8_t>& StereoRenderer::render(const ViewState& state) {
   Gpu& g = *gpu_;
   g.context.make_current();
   triangles_drawn_ = 0;
-  const Mat3d R = s.q.normalized().toRotationMatrix();
-  const Vec3d origin = s.r;  // render-world origin: float coordinates stay small near the body
-  const Mat4d body = rigid(R, s.r - origin);
-  const Mat4d ccs = body * translation(g.chest);
-  const Vec3d sun = settings_.sun.normalized();
-  const Vec3f sun_f = sun.cast<float>();
-  const Vec3f zenith_f(1, 0, 0);
-
-  // Poses of the moving parts.
-  const hd::JointVector* hand_q[2] = {&s.left, &s.right};
-  if (settings_.hands)
-    for (int h = 0; h < 2; ++h) {
-      g.posed[h].q = *hand_q[h];
-      hd::forward_kinematics(g.hands[h], g.posed[h]);
-      bone_matrices(g.hands[h], g.posed[h], g.bind[h], g.bones[h]);
-    }
-  const hd::PanelParameters& panel = hd::safer_hand_controller();
-  const hd::PanelPose pose = hd::panel_pose(panel, hd::panel_coordinates(panel, s.panel));
-
-  // Draws everything that casts or receives light, with program p (lit or depth).
-  auto scene = [&](const Program& p, const Program& skinned, const Vec3d& eye,
-                   double pixels_per_radian, const auto& visible) {
-    // Nearest first, so that llvmpipe's early depth test rejects what they hide (the
-    // renderer is fill-bound on a CPU).
-    if (settings_.hands) {
-      glUseProgram(skinned.id);
-      glBindVertexArray(g.skinned_vao);
-      set_model(skinned, ccs);
-      for (int h = 0; h < 2; ++h) {
-        glProgramUniformMatrix4fv(skinned.id, skinned.bones, 16, GL_FALSE, g.bones[h][0].data());
-        draw(g.glove[h], triangles_drawn_);
-      }
-    }
-    glUseProgram(p.id);
-    glBindVertexArray(g.static_vao);
-    auto capsule_shape = [&](const hand_dynamics::Capsule& c, const Vec3f& color) {
-      if (p.tint >= 0) glProgramUniform4f(p.id, p.tint, color.x(), color.y(), color.z(), 1);
-      const Eigen::Affine3d a = along(c.a.cast<float>(), c.b.cast<float>()).cast<double>();
-      Mat4d m = a.matrix();
-      m.topLeftCorner<3, 3>() *= Vec3d(c.radius, c.radius, (c.b - c.a).norm()).asDiagonal();
-      set_model(p, ccs * m);
-      draw(g.unit_cylinder, triangles_drawn_);
-      for (const Vec3d& end : {c.a, c.b}) {
-        Mat4d s4 = translation(end);
-        s4.topLeftCorner<3, 3>() *= c.radius;
-        set_model(p, ccs * s4);
-        draw(g.unit_sphere, triangles_drawn_);
-      }
-    };
-    if (settings_.cosmonaut && settings_.hands) {
-      // The suit's arms, to the gloves (cosmonaut.h).
-      for (int h = 0; h < 2; ++h) {
-        const ArmPose arm = arm_pose(h == 1, hand_q[h]->head<3>());
-        capsule_shape({arm.shoulder, arm.elbow, kUpperArmRadius}, kSuitColor);
-        capsule_shape({arm.elbow, arm.cuff, kForearmRadius}, kSuitColor);
-      }
-      if (p.tint >= 0) glProgramUniform4f(p.id, p.tint, 1, 1, 1, 1);
-    }
-    if (settings_.panel) {
-      auto box_shape = [&](const hand_dynamics::Box& b, const Vec3f& color) {
-        Mat4d m = Mat4d::Identity();
-        m.topLeftCorner<3, 3>() = b.rotation * b.half.asDiagonal();
-        m.topRightCorner<3, 1>() = b.center;
-        set_model(p, ccs * m);
-        if (p.tint >= 0) glProgramUniform4f(p.id, p.tint, color.x(), color.y(), color.z(), 1);
-        draw(g.unit_box, triangles_drawn_);
-      };
-      box_shape(pose.box[hd::kHousing], Vec3f(0.35, 0.36, 0.38));
-      capsule_shape(pose.capsule[hd::kPwrLever], Vec3f(0.85, 0.15, 0.1));
-      capsule_shape(pose.capsule[hd::kModeLever], Vec3f(0.15, 0.35, 0.85));
-      box_shape(pose.box[hd::kRtrnCap], Vec3f(0.95, 0.8, 0.1));
-      capsule_shape(pose.capsule[hd::kGrip], Vec3f(0.12, 0.12, 0.12));
-      box_shape(pose.box[hd::kAahCap], Vec3f(0.1, 0.8, 0.2));
-      if (p.tint >= 0) glProgramUniform4f(p.id, p.tint, 1, 1, 1, 1);
-    }
-    if (settings_.cosmonaut) {
-      set_model(p, body);
-      draw(g.suit, triangles_drawn_);
-    }
-    if (!g.station.empty()) {
-      set_model(p, translation(-origin));
-      const bool full = detail_ == Detail::full;
-      const int finest = full ? 0 : 1;
-      // Front to back (the order vector is sized at set-up; sorting it allocates nothing).
-      for (std::size_t i = 0; i < g.order.size(); ++i)
-        g.distance[i] = (g.station[i].center - eye).squaredNorm();
-      std::sort(g.order.begin(), g.order.end(),
-                [&](int a, int b) { return g.distance[a] < g.distance[b]; });
-      for (const int index : g.order) {
-        const StationPart& part = g.station[index];
-        const Vec3d c = part.center - origin;
-        if (!visible(c, part.radius)) continue;
-        const double distance = std::max((part.center - eye).norm(), 1e-3);
-        const double size = part.radius / distance * pixels_per_radian;  // projected radius, px
-        // Light detail keeps the middle level for what is close and big in view.
-        int lod = full ? (size > 400 ? 0 : size > 60 ? 1 : 2) : (size > 250 ? 1 : 2);
-        lod = std::clamp(lod, finest, static_cast<int>(part.lods.size()) - 1);
-        draw(part.lods[lod], triangles_drawn_);
-      }
-    }
-  };
-
-  // The near shadow map: a 3 m box around the body, everything in it, from the sun.
-  const Mat4d near_unit = sun_projection(sun, Vec3d::Zero(), kNearShadowHalf, 20.0);
-  const Mat4d far_unit = g.far_shadow_unit * translation(origin);  // render world -> far map
-  {
-    const int shadow_size = shadow_size_;
-    glBindFramebuffer(GL_FRAMEBUFFER, g.shadow_fbo[0]);
-    glViewport(0, 0, shadow_size, shadow_size);
-    glDisable(GL_BLEND);
-    glDepthMask(GL_TRUE);
-    glEnable(GL_DEPTH_TEST);
-    glDepthFunc(GL_LESS);
-    glClearDepth(1.0);
-    glClear(GL_DEPTH_BUFFER_BIT);
-    const Mat4f clip = to_float(shadow_clip(near_unit));
-    for (const Program* p : {&g.depth, &g.depth_skinned})
-      glProgramUniformMatrix4fv(p->id, p->view_projection, 1, GL_FALSE, clip.data());
-    auto near_box = [&](const Vec3d& c, double r) {
-      return (c.cwiseAbs() - Vec3d::Constant(r)).maxCoeff() < 2.0 * kNearShadowHalf;
-    };
-    scene(g.depth, g.depth_skinned, s.r, 100.0, near_box);
-  }
-
-  // Both eyes.
-  glBindFramebuffer(GL_FRAMEBUFFER, g.frame_fbo);
-  glViewport(0, 0, frame_width(), frame_height());
-  glClearColor(0, 0, 0, 1);
-  glClearDepth(0.0);  // reverse-Z: 0 is infinitely far
-  glDepthMask(GL_TRUE);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  glDepthFunc(GL_GREATER);
-  glBindTextureUnit(0, g.shadow_map[0]);
-  glBindTextureUnit(1, g.shadow_map[1]);
-  const Mat4f shadows[2] = {to_float(near_unit), to_float(far_unit)};
-  for (const Program* p : {&g.lit, &g.lit_skinned}) {
-    glProgramUniformMatrix4fv(p->id, p->shadow, 2, GL_FALSE, shadows[0].data());
-    glProgramUniform3fv(p->id, p->sun, 1, sun_f.data());
-    glProgramUniform3fv(p->id, p->zenith, 1, zenith_f.data());
-    glProgramUniform1i(p->id, p->mode, 0);
-    glProgramUniform4f(p->id, p->tint, 1, 1, 1, 1);
-  }
-  const Mat3d head = head_rotation(s.yaw, s.pitch, s.roll);
-  const std::array<float, 24> plumes = thruster_levels(
-      s.force.cast<float>(), s.torque.cast<float>(), static_cast<float>(settings_.thrust),
-      static_cast<float>(settings_.torque_max));
+  const FramePose frame = pose_frame(state, settings_, g.chest, g.far_shadow_unit, g.gloves);
+  const Scene scene{settings_, detail_, g.meshes, g.station, g.gloves, frame, triangles_drawn_};
+  shadow_pass(scene, g.programs, g.targets, shadow_size_, state.r);
+  begin_eyes(frame, g.programs, g.targets, frame_width(), frame_height());
   for (const Eye which : {Eye::left, Eye::right}) {
-    const EyePose e = eye_pose(s.r, R, g.eye_point, head, settings_.ipd, which);
-    const Frustum f = eye_frustum(settings_.fov, which);
-    const Mat4d view = view_matrix(e, origin);
-    const Mat4f view_projection = to_float(projection(f, settings_.near) * view);
-    const int x0 = which == Eye::left ? 0 : settings_.width;
-    glViewport(x0, 0, settings_.width, settings_.height);
-    const Vec3f eye_f = (e.position - origin).cast<float>();
-    for (const Program* p : {&g.lit, &g.lit_skinned}) {
-      glProgramUniformMatrix4fv(p->id, p->view_projection, 1, GL_FALSE, view_projection.data());
-      glProgramUniform3fv(p->id, p->eye, 1, eye_f.data());
-    }
-    // A bounding sphere (render world) against the frustum's four sides and the near plane.
-    const double sides[4][3] = {
-        {1, 0, -f.left}, {-1, 0, -f.right}, {0, 1, -f.down}, {0, -1, -f.up}};
-    auto in_frustum = [&](const Vec3d& c, double r) {
-      const Vec3d v = (view * c.homogeneous()).head<3>();
-      if (-v.z() < settings_.near - r) return false;
-      for (const auto& n : sides)
-        if ((n[0] * v.x() + n[1] * v.y() + n[2] * v.z()) / std::sqrt(1 + n[2] * n[2] + 0.0) < -r)
-          return false;
-      return true;
-    };
-    const double pixels_per_radian = settings_.height / (std::atan(f.down) + std::atan(f.up));
-    scene(g.lit, g.lit_skinned, e.position, pixels_per_radian, in_frustum);
-    // The Earth behind everything (a far depth: most of its hidden fragments fail early).
-    if (settings_.earth) {
-      glUseProgram(g.lit.id);
-      glBindVertexArray(g.static_vao);
-      glProgramUniform1i(g.lit.id, g.lit.mode, 2);
-      set_model(g.lit, translation(-origin));
-      draw(g.earth, triangles_drawn_);
-      glProgramUniform1i(g.lit.id, g.lit.mode, 0);
-    }
-
-    glUseProgram(g.lit.id);
-    glBindVertexArray(g.static_vao);
-    glProgramUniform1i(g.lit.id, g.lit.mode, 1);
-    for (const Gpu::Marker& m : g.markers) {
-      Mat4d t = translation(m.position - origin);
-      t.topLeftCorner<3, 3>() *= m.radius;
-      set_model(g.lit, t);
-      glProgramUniform4f(g.lit.id, g.lit.tint, m.color.x(), m.color.y(), m.color.z(), 1);
-      draw(g.unit_sphere, triangles_drawn_);
-    }
-    // Plumes last: additive, tested against depth but not writing it.
-    if (settings_.cosmonaut) {
-      glEnable(GL_BLEND);
-      glBlendFunc(GL_ONE, GL_ONE);
-      glDepthMask(GL_FALSE);
-      glDisable(GL_CULL_FACE);
-      const auto& thrusters = safer_thrusters();
-      for (int i = 0; i < 24; ++i) {
-        if (plumes[i] <= 0.0f) continue;
-        const Vec3d nozzle = thrusters[i].position.cast<double>();
-        const Vec3d jet = thrusters[i].direction.cast<double>();
-        const double length = 0.25 + 0.35 * plumes[i];
-        // A cone with its apex at the nozzle, widening along the jet.
-        const Eigen::Affine3d a =
-            along((nozzle + jet * length).cast<float>(), nozzle.cast<float>()).cast<double>();
-        Mat4d m = a.matrix();
-        m.topLeftCorner<3, 3>() *= Vec3d(0.2 * length, 0.2 * length, length).asDiagonal();
-        set_model(g.lit, body * m);
-        const float level = 0.8f * plumes[i];
-        glProgramUniform4f(g.lit.id, g.lit.tint, 0.55f * level, 0.7f * level, level, 1);
-        draw(g.plume, triangles_drawn_);
-      }
-      glEnable(GL_CULL_FACE);
-      glDepthMask(GL_TRUE);
-      glDisable(GL_BLEND);
-    }
-    glProgramUniform1i(g.lit.id, g.lit.mode, 0);
-    glProgramUniform4f(g.lit.id, g.lit.tint, 1, 1, 1, 1);
+    const EyeView eye = eye_view(state, frame, settings_, g.eye_point, which);
+    opaque_pass(scene, g.programs, eye, g.markers);
+    plume_pass(scene, g.programs.lit);
   }
-  glReadPixels(0, 0, frame_width(), frame_height(), GL_RGBA, GL_UNSIGNED_BYTE, pixels_.data());
-  g.context.present(g.frame_fbo, frame_width(), frame_height());
-  check_gl("drawing a frame");  // cheap: glGetError does not wait for the GPU
+  read_back(g.context, g.targets, frame_width(), frame_height(), pixels_);
   return pixels_;
 }
 

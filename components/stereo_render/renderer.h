@@ -15,6 +15,7 @@
 #include <memory>
 #include <vector>
 
+#include "gl_context.h"
 #include "mesh.h"
 #include "view_state.h"
 
@@ -47,7 +48,7 @@ class StereoRenderer {
   EyePose eye(const ViewState& state, Eye which) const;
 
  private:
-  struct Gpu;
+  struct Gpu;  // the GL objects set-up makes (renderer.cpp)
   RenderSettings settings_;
   Detail detail_ = Detail::light;
   std::unique_ptr<Gpu> gpu_;

@@ -1,14 +1,14 @@
-// What one frame shows: the simulated state the renderer draws (ICD.md stereo_render inputs),
-// and how it is drawn (the parameters). Plain data.
+// What one frame shows: the simulated state the renderer draws (stereo_render's inputs in
+// docs/interfaces.md), and how it is drawn (the parameters). Plain data.
 #pragma once
 
 #include <Eigen/Geometry>
 
 #include <string>
 
-#include "gl_context.h"
 #include "hand_model.h"
 #include "panel.h"
+#include "platform.h"
 #include "stereo_camera.h"
 
 namespace lifeline::stereo_render {
@@ -41,7 +41,7 @@ struct RenderSettings {
   int shadow_size = 0;                      // px, each shadow map; 0: 2048 on a GPU, 1024 on a CPU
   Vec3d sun = Vec3d(0.55, 0.35, -0.76);     // WCS, toward the sun (normalised on use)
   double thrust = 14.24, torque_max = 2.0;  // N, N m: full plume length (panel_logic's F, T)
-  // A live window on an X display showing every frame (gl_context.h), as well as the output.
+  // A live window on an X display showing every frame (see gl_context.h), as well as the output.
   bool window = false;
   std::string window_display;  // empty: $DISPLAY
   // What is drawn (tests switch parts off to look at one thing alone).
