@@ -2,6 +2,11 @@ add_executable(lifeline main.cpp run.cpp check.cpp run_setup.cpp describe.cpp si
                         stream.cpp)
 target_link_libraries(lifeline PRIVATE lifeline_master lifeline_dds lifeline_fmu_import CLI11::CLI11
                       devices_model spdlog::spdlog fmt::fmt lifeline_warnings)
-# The project's FMUs are part of what `lifeline run` needs.
-add_dependencies(lifeline body_dynamics_fmu panel_logic_fmu devices_fmu body_reference_fmu
-                 hand_dynamics_fmu stereo_render_fmu camera_rig_fmu)
+# The project's FMUs are part of what `lifeline run` needs; `describe --markdown` documents them
+# in this order (docs/interfaces.md).
+set(project_fmus body_dynamics body_reference panel_logic hand_dynamics devices camera_rig
+                 stereo_render)
+list(TRANSFORM project_fmus APPEND _fmu OUTPUT_VARIABLE project_fmu_targets)
+add_dependencies(lifeline ${project_fmu_targets})
+list(JOIN project_fmus "," project_fmu_list)
+target_compile_definitions(lifeline PRIVATE LIFELINE_PROJECT_FMUS="${project_fmu_list}")

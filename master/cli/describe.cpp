@@ -1,17 +1,22 @@
 // `lifeline describe FILE.fmu`: what an FMU says about itself (model, capabilities, default
 // experiment, variables, direct feedthrough) and whether it imports on this machine.
+// `lifeline describe --markdown [FILE.fmu...]`: the same FMUs' interfaces (the project's when
+// none is given) as Markdown, the generated part of docs/interfaces.md.
 #include <fmt/core.h>
 
 #include <algorithm>
 #include <array>
 #include <charconv>
 #include <exception>
+#include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "commands.h"
 #include "fmu.h"
+#include "wiring.h"
 
 namespace lifeline::cli {
 
@@ -113,14 +118,20 @@ void print_feedthrough(const ModelDescription& md) {
   if (!any_output) fmt::print("  (the FMU has no outputs)\n");
 }
 
-int describe(const std::string& file) {
-  ModelDescription md;
+// The FMU's model description, or nothing when it cannot be read (the error printed).
+std::optional<ModelDescription> read_or_report(const std::string& file) {
   try {
-    md = read_model_description(file);
+    return read_model_description(file);
   } catch (const std::exception& e) {
     fmt::print(stderr, "lifeline describe: error: {}\n", e.what());
-    return 1;
+    return std::nullopt;
   }
+}
+
+int describe(const std::string& file) {
+  const std::optional<ModelDescription> read = read_or_report(file);
+  if (!read) return 1;
+  const ModelDescription& md = *read;
   // Only the XML so far: now see whether the binary imports here too.
   std::string binary = "binaries/linux64/" + md.model_identifier + ".so";
   std::string import_error;
@@ -153,16 +164,91 @@ int describe(const std::string& file) {
   return 0;
 }
 
+// Text for Markdown, in a table cell or not: what would end a cell or start markup, escaped.
+std::string markdown_text(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '|' || c == '\\' || c == '*' || c == '`') out += '\\';
+    if (c == '<')
+      out += "&lt;";
+    else
+      out += c;
+  }
+  return out;
+}
+
+// One FMU's section of docs/interfaces.md: its name and description, its default experiment,
+// and a table of its variables in the model description's order.
+std::string markdown_section(const ModelDescription& md, const std::string& file_name) {
+  std::string out = "## " + md.model_name + "\n\n";
+  if (!md.description.empty()) out += markdown_text(md.description) + "\n\n";
+  out += "`" + file_name + "` (modelIdentifier `" + md.model_identifier + "`), " +
+         std::to_string(md.variables.size()) +
+         " variables; default experiment: " + default_experiment(md) + ".\n\n";
+  out += "| name | causality | variability | type | unit | start | description |\n";
+  out += "|---|---|---|---|---|---|---|\n";
+  for (const auto& v : md.variables) {
+    std::string start = v.start ? *v.start : "";
+    if (v.start && v.type == VarType::string) start = "\"" + start + "\"";
+    out += "| `" + v.name + "` | " + std::string(to_string(v.causality)) + " | " +
+           std::string(to_string(v.variability)) + " | " + std::string(to_string(v.type)) + " | " +
+           markdown_text(v.unit) + " | " + markdown_text(start) + " | " +
+           markdown_text(v.description) + " |\n";
+  }
+  return out;
+}
+
+// The FMUs a plain `describe --markdown` documents: the project's, in the order of
+// docs/interfaces.md (LIFELINE_PROJECT_FMUS, from the build).
+std::vector<std::string> project_fmus() {
+  std::vector<std::string> files;
+  const std::string names = LIFELINE_PROJECT_FMUS;
+  for (std::size_t begin = 0; begin < names.size();) {
+    const std::size_t end = std::min(names.find(',', begin), names.size());
+    files.push_back((builtin_fmu_dir() / (names.substr(begin, end - begin) + ".fmu")).string());
+    begin = end + 1;
+  }
+  return files;
+}
+
+int describe_markdown(std::vector<std::string> files) {
+  if (files.empty()) files = project_fmus();
+  std::string out;
+  for (const auto& file : files) {
+    const std::optional<ModelDescription> md = read_or_report(file);
+    if (!md) return 1;
+    out += (out.empty() ? "" : "\n") +
+           markdown_section(*md, std::filesystem::path(file).filename().string());
+  }
+  fmt::print("{}", out);
+  return 0;
+}
+
 }  // namespace
 
 void add_describe_command(CLI::App& app, int& exit_code) {
-  auto file = std::make_shared<std::string>();
+  auto files = std::make_shared<std::vector<std::string>>();
+  auto markdown = std::make_shared<bool>(false);
   auto* cmd = app.add_subcommand(
       "describe",
       "Show an FMU's model information, capabilities, default experiment, variables and "
       "direct feedthrough, and check that it imports here (exit 1 if not)");
-  cmd->add_option("fmu", *file, "the FMU: a .fmu archive or an unpacked folder")->required();
-  cmd->callback([file, &exit_code] { exit_code = describe(*file); });
+  cmd->add_option("fmu", *files,
+                  "the FMU: a .fmu archive or an unpacked folder (with --markdown, any number; "
+                  "none: the project's)");
+  cmd->add_flag("--markdown", *markdown,
+                "write the FMUs' names, descriptions and variable tables as Markdown "
+                "(docs/interfaces.md; tools/interfaces-doc regenerates it)");
+  cmd->callback([files, markdown, &exit_code] {
+    if (*markdown) {
+      exit_code = describe_markdown(*files);
+    } else if (files->size() != 1) {
+      fmt::print(stderr, "lifeline describe: error: give one FMU (or --markdown for several)\n");
+      exit_code = 1;
+    } else {
+      exit_code = describe(files->front());
+    }
+  });
 }
 
 }  // namespace lifeline::cli

@@ -44,3 +44,8 @@ lifeline_add_test(placement_test SERIAL SOURCES placement_test.cpp DEPENDS lifel
 
 # Plots as SVG text: where points land, the axes' ticks, the legend's rows.
 lifeline_add_test(plot_test SOURCES plot_test.cpp LIBRARIES lifeline_plot)
+
+# docs/interfaces.md against the FMUs just built: fails with a diff when the page is out of date
+# (tools/interfaces-doc regenerates it).
+add_test(NAME interfaces_doc
+         COMMAND ${CMAKE_SOURCE_DIR}/tools/interfaces-doc --check $<TARGET_FILE:lifeline>)

@@ -347,6 +347,70 @@ TEST(Describe, Feedthrough) {
     EXPECT_THAT(r.out, HasSubstr(std::string("y_") + t + ": depends directly on u_" + t));
 }
 
+TEST(Describe, OneFmuUnlessMarkdown) {
+  TempDir dir;
+  auto r = run_lifeline(dir, {"describe", fmu_file("exp_decay"), fmu_file("feedthrough")});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.err, HasSubstr("give one FMU (or --markdown for several)"));
+  r = run_lifeline(dir, {"describe"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.err, HasSubstr("give one FMU"));
+}
+
+TEST(DescribeMarkdown, OneSectionPerFmuWithItsVariablesInATable) {
+  TempDir dir;
+  auto r =
+      run_lifeline(dir, {"describe", "--markdown", fmu_file("exp_decay"), fmu_file("feedthrough")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("## exp_decay\n\nExponential decay x' = -k x, stepped with its exact "
+                        "solution\n\n`exp_decay.fmu` (modelIdentifier `exp_decay`), 3 variables; "
+                        "default experiment: start 0 s, stop 1 s, step 0.1 s.\n\n",
+                        0),
+            0u)
+      << r.out;
+  EXPECT_THAT(r.out,
+              HasSubstr("| name | causality | variability | type | unit | start | "
+                        "description |\n|---|---|---|---|---|---|---|\n"
+                        "| `x` | output | continuous | Real |  |  | the decaying quantity |\n"
+                        "| `k` | parameter | fixed | Real | 1/s | 1 | decay rate |\n"
+                        "| `x0` | parameter | fixed | Real |  | 1 | initial value |\n\n"
+                        "## feedthrough\n"));
+  EXPECT_THAT(r.out, HasSubstr("| `u_string` | input | discrete | String |  | \"\" |"));
+  EXPECT_EQ(r.out.back(), '\n');
+  EXPECT_NE(r.out.substr(r.out.size() - 2), "\n\n");
+}
+
+TEST(DescribeMarkdown, EscapesWhatWouldBreakTheTable) {
+  TempDir dir;
+  const auto folder = edited_copy(dir, "exp_decay", R"(description="decay rate")",
+                                  R"(description="decay | rate, *k* &lt; 1 `s` \")");
+  const auto r = run_lifeline(dir, {"describe", "--markdown", folder.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("| 1/s | 1 | decay \\| rate, \\*k\\* &lt; 1 \\`s\\` \\\\ |\n"));
+}
+
+TEST(DescribeMarkdown, WithoutFmusTheProjectsSevenInTheirOrder) {
+  TempDir dir;
+  const auto r = run_lifeline(dir, {"describe", "--markdown"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::vector<std::string> headings;
+  std::istringstream lines(r.out);
+  for (std::string line; std::getline(lines, line);)
+    if (line.rfind("## ", 0) == 0) headings.push_back(line.substr(3));
+  EXPECT_THAT(headings,
+              ::testing::ElementsAre("body_dynamics", "body_reference", "panel_logic",
+                                     "hand_dynamics", "devices", "camera_rig", "stereo_render"));
+  EXPECT_THAT(r.out, HasSubstr("| `r.x` | output | continuous | Real | m |"));
+}
+
+TEST(DescribeMarkdown, AMissingFmuIsAnError) {
+  TempDir dir;
+  const auto r = run_lifeline(dir, {"describe", "--markdown", (dir.path / "none.fmu").string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.err, HasSubstr("none.fmu: no such file or folder"));
+  EXPECT_EQ(r.out, "");
+}
+
 TEST(Describe, BrokenFmus) {
   TempDir dir;
   auto r = run_lifeline(dir, {"describe", fmu_file("missing_functions")});
