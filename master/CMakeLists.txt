@@ -4,6 +4,12 @@ target_include_directories(lifeline_fmu_import PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(lifeline_fmu_import PUBLIC lifeline_fmi2 PRIVATE pugixml::pugixml PkgConfig::LIBZIP
                       ${CMAKE_DL_LIBS} lifeline_warnings)
 
+# Component groups: the members one host steps together. The in-process part of a run is one,
+# and a node process hosts the same for the components placed on it.
+add_library(lifeline_group STATIC local_group.cpp)
+target_include_directories(lifeline_group PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(lifeline_group PUBLIC lifeline_fmu_import PRIVATE lifeline_warnings)
+
 # Distributed runs: node processes over Cyclone DDS.
 add_subdirectory(dds)
 
@@ -13,10 +19,12 @@ target_include_directories(lifeline_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # The drill's script is checked by the operator's own parser (components/devices/script.h).
 target_link_libraries(lifeline_scenario PRIVATE yaml-cpp devices_model lifeline_warnings)
 
-# The master algorithm: wiring, macro-step, drill scoring, verification studies.
-add_library(lifeline_master STATIC wiring.cpp co_simulation.cpp drill_report.cpp comparison.cpp)
+# The master algorithm: wiring, the step loop and its observers, drill scoring, verification
+# studies.
+add_library(lifeline_master STATIC wiring.cpp co_simulation.cpp run_observers.cpp
+                                   drill_report.cpp comparison.cpp)
 target_include_directories(lifeline_master PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(lifeline_master PUBLIC lifeline_fmu_import lifeline_scenario
+target_link_libraries(lifeline_master PUBLIC lifeline_fmu_import lifeline_group lifeline_scenario
                       PRIVATE lifeline_dds lifeline_warnings)
 
 add_subdirectory(cli)

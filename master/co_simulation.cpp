@@ -1,25 +1,16 @@
 #include "co_simulation.h"
 
-#include <time.h>
-
 #include <algorithm>
-#include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <map>
-#include <thread>
+#include <optional>
 
-#include "cluster.h"
+#include "local_group.h"
+#include "run_observers.h"
 
 namespace lifeline::master {
 
 namespace {
-
-double now_s() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
 
 double seconds(std::int64_t ns) {
   return static_cast<double>(ns) / 1e9;
@@ -32,85 +23,96 @@ bool is_integer(const ScalarVariable& v) {
   return v.type == VarType::integer || v.type == VarType::enumeration;
 }
 
+// A failed call that names the component it failed in.
+struct ComponentFailure : std::runtime_error {
+  ComponentFailure(const std::string& what, int component_)
+      : std::runtime_error(what), component(component_) {}
+  int component;
+};
+
 }  // namespace
 
 // What one component reads and writes each step, resolved to value references and slots
 // once, so the per-step path does no lookups and no allocation.
 struct CoSimulation::Exchange {
-  std::vector<fmi2ValueReference> out_real, out_int, out_bool;
+  MemberSpec member;  // what its group is told: the FMU, parameters, value references
   size_t real_begin = 0, int_begin = 0, bool_begin = 0;
-  std::vector<fmi2ValueReference> in_real, in_int, in_bool;
   std::vector<const double*> in_real_src;
   std::vector<const int*> in_int_src, in_bool_src;
-  std::vector<double> in_real_buf;
-  std::vector<int> in_int_buf, in_bool_buf;
-  dds::ValueSlots node;  // on a node: where its values sit in the node's vectors
+  MemberSlots slots;  // where its values sit in its group's vectors
 };
 
-namespace {
-// A node's answer that names a failed component (the one it names, or the one asked for).
-struct RemoteFailure : std::runtime_error {
-  RemoteFailure(const std::string& what, int component_)
-      : std::runtime_error(what), component(component_) {}
-  int component;
+// The state of one run().
+struct CoSimulation::Loop {
+  explicit Loop(const Plan& p) : plan(p) {}
+  const Plan& plan;
+  std::int64_t k = 0, steps = 0, t_ns = 0, step_ns = 0;
+  int current = -1;  // the component acting, named by a failure; -1: none
+  std::vector<StepObserver*> observers;
+  bool stopped = false;
+  std::string stop_reason;
+  bool steps_now(int c) const { return k % plan.components[c].rate == 0; }
+  std::int64_t span_ns(int c) const {
+    return std::min<std::int64_t>(plan.components[c].rate, steps - k) * step_ns;
+  }
 };
-}  // namespace
 
 CoSimulation::CoSimulation(const Scenario& scenario, Plan& plan, FmuLogSink sink)
     : scenario_(scenario), plan_(plan), sink_(std::move(sink)) {
   const size_t n = plan_.components.size();
   exchange_.resize(n);
-  node_of_.assign(n, -1);
-  slot_.assign(n, -1);
   // Slots: every non-String output of every component, contiguous per component and type,
   // so one fmi2Get call per type fills them.
   size_t reals = 0, ints = 0;
   std::map<std::pair<int, fmi2ValueReference>, size_t> real_slot, int_slot;
   for (size_t c = 0; c < n; ++c) {
+    const ComponentPlan& p = plan_.components[c];
     Exchange& x = exchange_[c];
-    const auto& vars = plan_.components[c].fmu->description().variables;
+    MemberSpec& m = x.member;
+    m.instance = p.name;
+    m.fmu_file = std::filesystem::absolute(p.fmu_file);
+    m.fmu = p.fmu;
+    for (const auto& par : p.parameters) m.parameters.emplace_back(par.variable->name, par.text);
+    const auto& vars = p.fmu->description().variables;
     x.real_begin = reals;
     for (const auto& v : vars)
       if (v.causality == Causality::output && v.type == VarType::real) {
         real_slot[{static_cast<int>(c), v.vr}] = reals++;
-        x.out_real.push_back(v.vr);
+        m.out_real.push_back(v.vr);
       }
     x.int_begin = ints;
     for (const auto& v : vars)
       if (v.causality == Causality::output && is_integer(v)) {
         int_slot[{static_cast<int>(c), v.vr}] = ints++;
-        x.out_int.push_back(v.vr);
+        m.out_int.push_back(v.vr);
       }
     x.bool_begin = ints;
     for (const auto& v : vars)
       if (v.causality == Causality::output && is_boolean(v)) {
         int_slot[{static_cast<int>(c), v.vr}] = ints++;
-        x.out_bool.push_back(v.vr);
+        m.out_bool.push_back(v.vr);
       }
   }
   reals_.assign(reals, 0.0);
   integers_.assign(ints, 0);
   for (const auto& l : plan_.links) {
     Exchange& x = exchange_[l.to.component];
+    MemberSpec& m = x.member;
     const auto key = std::make_pair(l.from.component, l.from.variable->vr);
     if (l.from.variable->type == VarType::real) {
-      x.in_real.push_back(l.to.variable->vr);
+      m.in_real.push_back(l.to.variable->vr);
       x.in_real_src.push_back(&reals_[real_slot.at(key)]);
     } else if (is_boolean(*l.from.variable)) {
-      x.in_bool.push_back(l.to.variable->vr);
+      m.in_bool.push_back(l.to.variable->vr);
       x.in_bool_src.push_back(&integers_[int_slot.at(key)]);
     } else {
-      x.in_int.push_back(l.to.variable->vr);
+      m.in_int.push_back(l.to.variable->vr);
       x.in_int_src.push_back(&integers_[int_slot.at(key)]);
     }
   }
-  for (auto& x : exchange_) {
-    x.in_real_buf.resize(x.in_real.size());
-    x.in_int_buf.resize(x.in_int.size());
-    x.in_bool_buf.resize(x.in_bool.size());
-  }
   for (const auto& r : plan_.recorded) recorded_.push_back(source(r));
   row_.resize(recorded_.size());
+  place(nullptr, std::vector<std::string>(n));
 }
 
 CoSimulation::~CoSimulation() = default;
@@ -143,147 +145,138 @@ std::vector<std::string> CoSimulation::column_names() const {
   return names;
 }
 
-void CoSimulation::set_inputs(int c) {
-  Exchange& x = exchange_[c];
-  FmuInstance& fmu = *instances_[c];
-  for (size_t i = 0; i < x.in_real.size(); ++i) x.in_real_buf[i] = *x.in_real_src[i];
-  for (size_t i = 0; i < x.in_int.size(); ++i) x.in_int_buf[i] = *x.in_int_src[i];
-  for (size_t i = 0; i < x.in_bool.size(); ++i) x.in_bool_buf[i] = *x.in_bool_src[i];
-  if (!x.in_real.empty()) fmu.set_real(x.in_real.data(), x.in_real.size(), x.in_real_buf.data());
-  if (!x.in_int.empty()) fmu.set_integer(x.in_int.data(), x.in_int.size(), x.in_int_buf.data());
-  if (!x.in_bool.empty()) fmu.set_boolean(x.in_bool.data(), x.in_bool.size(), x.in_bool_buf.data());
-}
-
-void CoSimulation::get_outputs(int c) {
-  Exchange& x = exchange_[c];
-  FmuInstance& fmu = *instances_[c];
-  if (!x.out_real.empty())
-    fmu.get_real(x.out_real.data(), x.out_real.size(), &reals_[x.real_begin]);
-  if (!x.out_int.empty())
-    fmu.get_integer(x.out_int.data(), x.out_int.size(), &integers_[x.int_begin]);
-  if (!x.out_bool.empty())
-    fmu.get_boolean(x.out_bool.data(), x.out_bool.size(), &integers_[x.bool_begin]);
-}
-
 void CoSimulation::record(ResultWriter& results, std::int64_t t_ns) {
   for (size_t i = 0; i < recorded_.size(); ++i) row_[i] = recorded_[i].get();
   results.write_row(t_ns, row_.data(), row_.size());
 }
 
-void CoSimulation::distribute(dds::Cluster& cluster) {
-  std::vector<std::string> own;
-  for (const auto& c : plan_.components) own.push_back(c.name);
-  distribute(cluster, own);
+void CoSimulation::distribute(GroupHost& host) {
+  place(&host, plan_.names());
 }
 
-void CoSimulation::distribute(dds::Cluster& cluster, const std::vector<std::string>& node_of) {
-  cluster_ = &cluster;
-  cluster.set_round_trip_timeout(scenario_.step_timeout_ns);
-  cluster.set_log_sink(sink_);
+void CoSimulation::distribute(GroupHost& host, const std::vector<std::string>& group_of) {
+  place(&host, group_of);
+}
+
+void CoSimulation::place(GroupHost* host, const std::vector<std::string>& group_of) {
   const int n = static_cast<int>(plan_.components.size());
-  std::vector<std::string> names;  // of the nodes, in order of first use
+  // The group in this process first, so that it steps while the others' calls are out; the
+  // others in the order of their first component.
+  std::vector<std::string> names;
+  if (std::any_of(group_of.begin(), group_of.end(), [](const auto& g) { return g.empty(); }))
+    names.emplace_back();
+  for (int c = 0; c < n; ++c)
+    if (std::find(names.begin(), names.end(), group_of[c]) == names.end())
+      names.push_back(group_of[c]);
+  groups_.clear();
+  group_members_.assign(names.size(), {});
+  group_of_.assign(n, 0);
+  member_of_.assign(n, 0);
   for (int c = 0; c < n; ++c) {
-    if (node_of[c].empty()) continue;
-    auto it = std::find(names.begin(), names.end(), node_of[c]);
-    node_of_[c] = static_cast<int>(it - names.begin());
-    if (it == names.end()) {
-      names.push_back(node_of[c]);
-      node_members_.emplace_back();
-    }
-    slot_[c] = static_cast<int>(node_members_[node_of_[c]].size());
-    node_members_[node_of_[c]].push_back(c);
+    const int g =
+        static_cast<int>(std::find(names.begin(), names.end(), group_of[c]) - names.begin());
+    group_of_[c] = g;
+    member_of_[c] = static_cast<int>(group_members_[g].size());
+    group_members_[g].push_back(c);
   }
-  node_sent_.assign(names.size(), 0);
-  for (size_t node = 0; node < names.size(); ++node) {
-    std::vector<dds::NodeComponent> hosted;
-    for (int c : node_members_[node]) {
-      const ComponentPlan& p = plan_.components[c];
-      Exchange& x = exchange_[c];
-      dds::NodeComponent nc;
-      nc.instance = p.name;
-      nc.fmu_file = std::filesystem::absolute(p.fmu_file);
-      for (const auto& par : p.parameters) nc.parameters.emplace_back(par.variable->name, par.text);
-      nc.in_real = x.in_real;
-      nc.in_int = x.in_int;
-      nc.in_bool = x.in_bool;
-      nc.out_real = x.out_real;
-      nc.out_int = x.out_int;
-      nc.out_bool = x.out_bool;
-      hosted.push_back(std::move(nc));
-    }
-    const std::vector<dds::ValueSlots> slots = dds::value_slots(hosted);
-    for (int c : node_members_[node]) exchange_[c].node = slots[slot_[c]];
-    // Connections inside the node, by position: an input's position is the order of its
-    // link among the component's links of that type (as the constructor built in_real etc.),
-    // an output's its slot's offset from the component's first.
-    std::vector<dds::NodeLink> links;
-    std::vector<size_t> reals_seen(n, 0), ints_seen(n, 0), bools_seen(n, 0);
-    for (const auto& l : plan_.links) {
-      const int from = l.from.component, to = l.to.component;
-      const Exchange& xf = exchange_[from];
-      const Exchange& xt = exchange_[to];
-      const bool real = l.from.variable->type == VarType::real;
-      const bool boolean = is_boolean(*l.from.variable);
-      const size_t at = real ? reals_seen[to]++ : boolean ? bools_seen[to]++ : ints_seen[to]++;
-      if (node_of_[from] != static_cast<int>(node) || node_of_[to] != static_cast<int>(node))
-        continue;
-      const ValueSource src = source(l.from);
-      dds::NodeLink nl;
-      nl.integer = !real;
-      nl.from_component = slot_[from];
-      nl.to_component = slot_[to];
-      if (real) {
-        nl.from_output = static_cast<std::uint32_t>(
-            xf.node.out_real + static_cast<size_t>(src.real - &reals_[0]) - xf.real_begin);
-        nl.to_input = static_cast<std::uint32_t>(xt.node.in_real + at);
-      } else {
-        nl.from_output = static_cast<std::uint32_t>(
-            xf.node.out_int + static_cast<size_t>(src.integer - &integers_[0]) - xf.int_begin);
-        nl.to_input =
-            static_cast<std::uint32_t>(xt.node.in_int + (boolean ? xt.in_int.size() : 0) + at);
-      }
-      links.push_back(nl);
-    }
-    cluster.add_node(names[node], std::move(hosted), std::move(links));
+  for (size_t g = 0; g < names.size(); ++g) {
+    GroupSpec spec = group_spec(static_cast<int>(g));
+    if (names[g].empty())
+      groups_.push_back(std::make_unique<LocalGroup>(std::move(spec), sink_));
+    else
+      groups_.push_back(
+          host->make_group(names[g], std::move(spec), scenario_.step_timeout_ns, sink_));
   }
+  answer_.assign(groups_.size(), nullptr);
+  called_.assign(groups_.size(), 0);
 }
 
-void CoSimulation::stage(int c, std::int64_t h_ns) {
+GroupSpec CoSimulation::group_spec(int group) {
+  GroupSpec spec;
+  for (int c : group_members_[group]) spec.members.push_back(exchange_[c].member);
+  const std::vector<MemberSlots> slots = member_slots(spec.members);
+  for (size_t i = 0; i < slots.size(); ++i) exchange_[group_members_[group][i]].slots = slots[i];
+  spec.links = group_links(group);
+  return spec;
+}
+
+// Connections inside the group, by position: an input's position is the order of its link
+// among the component's links of that type (as the constructor built in_real etc.), an
+// output's its slot's offset from the component's first.
+std::vector<GroupLink> CoSimulation::group_links(int group) const {
+  const size_t n = plan_.components.size();
+  std::vector<GroupLink> links;
+  std::vector<size_t> reals_seen(n, 0), ints_seen(n, 0), bools_seen(n, 0);
+  for (const auto& l : plan_.links) {
+    const int from = l.from.component, to = l.to.component;
+    const Exchange& xf = exchange_[from];
+    const Exchange& xt = exchange_[to];
+    const bool real = l.from.variable->type == VarType::real;
+    const bool boolean = is_boolean(*l.from.variable);
+    const size_t at = real ? reals_seen[to]++ : boolean ? bools_seen[to]++ : ints_seen[to]++;
+    if (group_of_[from] != group || group_of_[to] != group) continue;
+    const ValueSource src = source(l.from);
+    GroupLink gl;
+    gl.integer = !real;
+    gl.from_member = member_of_[from];
+    gl.to_member = member_of_[to];
+    if (real) {
+      gl.from_output = static_cast<std::uint32_t>(
+          xf.slots.out_real + static_cast<size_t>(src.real - &reals_[0]) - xf.real_begin);
+      gl.to_input = static_cast<std::uint32_t>(xt.slots.in_real + at);
+    } else {
+      gl.from_output = static_cast<std::uint32_t>(
+          xf.slots.out_int + static_cast<size_t>(src.integer - &integers_[0]) - xf.int_begin);
+      gl.to_input = static_cast<std::uint32_t>(xt.slots.in_int +
+                                               (boolean ? xt.member.in_int.size() : 0) + at);
+    }
+    links.push_back(gl);
+  }
+  return links;
+}
+
+void CoSimulation::stage(int c, std::int64_t step_ns) {
   const Exchange& x = exchange_[c];
-  double* reals = cluster_->real_inputs(node_of_[c]).data() + x.node.in_real;
-  int* ints = cluster_->integer_inputs(node_of_[c]).data() + x.node.in_int;
-  for (size_t i = 0; i < x.in_real.size(); ++i) reals[i] = *x.in_real_src[i];
-  for (size_t i = 0; i < x.in_int.size(); ++i) ints[i] = *x.in_int_src[i];
-  for (size_t i = 0; i < x.in_bool.size(); ++i) ints[x.in_int.size() + i] = *x.in_bool_src[i];
-  cluster_->activate(node_of_[c], slot_[c], h_ns);
+  ComponentGroup& g = *groups_[group_of_[c]];
+  double* reals = g.real_inputs().data() + x.slots.in_real;
+  int* ints = g.integer_inputs().data() + x.slots.in_int;
+  const size_t n_int = x.in_int_src.size();
+  for (size_t i = 0; i < x.in_real_src.size(); ++i) reals[i] = *x.in_real_src[i];
+  for (size_t i = 0; i < n_int; ++i) ints[i] = *x.in_int_src[i];
+  for (size_t i = 0; i < x.in_bool_src.size(); ++i) ints[n_int + i] = *x.in_bool_src[i];
+  g.add(member_of_[c], step_ns);
+}
+
+void CoSimulation::copy_outputs(int c) {
+  const Exchange& x = exchange_[c];
+  const ComponentGroup& g = *groups_[group_of_[c]];
+  const size_t n_real = x.member.out_real.size();
+  const size_t n_int = x.member.out_int.size() + x.member.out_bool.size();
+  std::copy_n(g.real_outputs().begin() + static_cast<std::ptrdiff_t>(x.slots.out_real), n_real,
+              reals_.begin() + static_cast<std::ptrdiff_t>(x.real_begin));
+  std::copy_n(g.integer_outputs().begin() + static_cast<std::ptrdiff_t>(x.slots.out_int), n_int,
+              integers_.begin() + static_cast<std::ptrdiff_t>(x.int_begin));
 }
 
 fmi2Status CoSimulation::receive(int c) {
-  const int node = node_of_[c];
-  const dds::NodeReply& r = cluster_->reply(node);
-  const auto& members = node_members_[node];
-  const bool mine = r.component < 0 || r.component == slot_[c];
-  if (r.status == dds::status_failed)
-    throw RemoteFailure(r.message, mine || r.component >= static_cast<int>(members.size())
-                                       ? c
-                                       : members[r.component]);
-  const auto st = static_cast<fmi2Status>(r.status);
-  if (st == fmi2Discard && mine) return st;
-  const Exchange& x = exchange_[c];
-  const size_t n_real = x.out_real.size(), n_int = x.out_int.size() + x.out_bool.size();
-  std::copy_n(r.reals.begin() + static_cast<std::ptrdiff_t>(x.node.out_real), n_real,
-              reals_.begin() + static_cast<std::ptrdiff_t>(x.real_begin));
-  std::copy_n(r.integers.begin() + static_cast<std::ptrdiff_t>(x.node.out_int), n_int,
-              integers_.begin() + static_cast<std::ptrdiff_t>(x.int_begin));
-  return st == fmi2Discard ? fmi2OK : st;
+  const int g = group_of_[c];
+  const CallResult& r = *answer_[g];
+  if (r.failed) {
+    const auto& members = group_members_[g];
+    const bool named = r.failed_member >= 0 && r.failed_member < static_cast<int>(members.size());
+    throw ComponentFailure(r.message, named ? members[r.failed_member] : c);
+  }
+  if (r.discarded == member_of_[c]) return fmi2Discard;
+  copy_outputs(c);
+  return fmi2OK;
 }
 
 template <class Skip>
-std::size_t CoSimulation::same_node_run(const std::vector<int>& sequence, std::size_t i,
-                                        Skip skip) const {
-  const int node = node_of_[sequence[i]];
+std::size_t CoSimulation::same_group_run(const std::vector<int>& sequence, std::size_t i,
+                                         Skip skip) const {
+  const int group = group_of_[sequence[i]];
   std::size_t end = i + 1;
-  while (end < sequence.size() && (skip(sequence[end]) || node_of_[sequence[end]] == node)) ++end;
+  while (end < sequence.size() && (skip(sequence[end]) || group_of_[sequence[end]] == group)) ++end;
   // Skipped components at the end belong to no run.
   while (end > i + 1 && skip(sequence[end - 1])) --end;
   return end;
@@ -293,320 +286,240 @@ void CoSimulation::propagate() {
   const std::vector<int>& order = plan_.order;
   const auto never = [](int) { return false; };
   for (std::size_t i = 0; i < order.size();) {
-    const int c = order[i];
-    if (!remote(c)) {
-      set_inputs(c);
-      get_outputs(c);
-      ++i;
-      continue;
-    }
-    const std::size_t end = same_node_run(order, i, never);
+    const int g = group_of_[order[i]];
+    const std::size_t end = same_group_run(order, i, never);
     for (std::size_t j = i; j < end; ++j) stage(order[j], 0);
-    cluster_->send(node_of_[c], dds::Op::exchange, -1, scenario_.time.start_ns, true);
-    cluster_->wait();
+    groups_[g]->start(Act::exchange, -1, scenario_.time.start_ns, true);
+    answer_[g] = &groups_[g]->finish();
     for (std::size_t j = i; j < end; ++j) receive(order[j]);
     i = end;
   }
 }
 
-void CoSimulation::instantiate_local() {
-  const double t0 = seconds(scenario_.time.start_ns);
-  const double t1 = seconds(scenario_.time.stop_ns);
-  instances_.resize(plan_.components.size());
-  for (size_t i = 0; i < plan_.components.size(); ++i) {
-    const ComponentPlan& c = plan_.components[i];
-    if (remote(static_cast<int>(i))) continue;
-    auto inst = std::make_unique<FmuInstance>(c.fmu, c.name, sink_);
-    for (const auto& p : c.parameters) {
-      try {
-        inst->set_from_text(*p.variable, p.text);
-      } catch (const std::exception& e) {
-        throw ScenarioError(p.mark, "components." + c.name + ".parameters." + p.variable->name,
-                            e.what());
+void CoSimulation::set_up_groups() {
+  const double t0 = seconds(scenario_.time.start_ns), t1 = seconds(scenario_.time.stop_ns);
+  for (size_t g = 0; g < groups_.size(); ++g) {
+    try {
+      groups_[g]->set_up(t0, t1);
+    } catch (const MemberFailure& e) {
+      // A parameter the component could not take is the scenario's error, with its place.
+      const auto& members = group_members_[g];
+      if (e.member >= 0 && e.member < static_cast<int>(members.size()) && e.parameter >= 0) {
+        const ComponentPlan& c = plan_.components[members[e.member]];
+        if (e.parameter < static_cast<int>(c.parameters.size())) {
+          const ParameterSetting& p = c.parameters[e.parameter];
+          throw ScenarioError(p.mark, "components." + c.name + ".parameters." + p.variable->name,
+                              e.what());
+        }
       }
+      throw;
     }
-    inst->setup_experiment(t0, t1, std::nullopt);
-    instances_[i] = std::move(inst);
   }
 }
 
-void CoSimulation::setup_nodes() {
-  try {
-    // instantiate ... enter initialisation, outputs back
-    cluster_->setup(seconds(scenario_.time.start_ns), seconds(scenario_.time.stop_ns),
-                    node_timeout_s_);
-  } catch (const dds::SetupFailed& e) {
-    // A parameter the node could not set is the scenario's error, with its place.
-    if (e.component >= 0 && e.parameter >= 0) {
-      const ComponentPlan& c = plan_.components[node_members_[e.node][e.component]];
-      if (e.parameter < static_cast<int>(c.parameters.size())) {
-        const ParameterSetting& p = c.parameters[e.parameter];
-        throw ScenarioError(p.mark, "components." + c.name + ".parameters." + p.variable->name,
-                            e.what());
-      }
-    }
-    throw;
+void CoSimulation::exit_initialization() {
+  for (size_t g = 0; g < groups_.size(); ++g) {
+    for (size_t m = 0; m < group_members_[g].size(); ++m) groups_[g]->add(static_cast<int>(m));
+    groups_[g]->start(Act::exit_init, -1, scenario_.time.start_ns, false);
   }
+  for (size_t g = 0; g < groups_.size(); ++g) answer_[g] = &groups_[g]->finish();
+  for (size_t g = 0; g < groups_.size(); ++g)
+    if (answer_[g]->failed) receive(group_members_[g].front());
 }
 
 void CoSimulation::initialize() {
-  instantiate_local();
-  if (cluster_) setup_nodes();
-  const int n = static_cast<int>(plan_.components.size());
-  auto named = [&](auto&& f) {
-    try {
-      f();
-    } catch (const RemoteFailure& e) {
-      throw std::runtime_error("component '" + plan_.components[e.component].name +
-                               "': " + e.what());
-    }
-  };
-  for (auto& inst : instances_)
-    if (inst) inst->enter_initialization_mode();
+  set_up_groups();
   // Consistent initial values (FMI 2.0 section 4.2.3): outputs from parameters and start
   // values first, then propagated along the graph in Gauss-Seidel order, so that direct
   // feedthrough outputs see their inputs' initial values.
-  named([&] {
-    for (int c = 0; c < n; ++c)
-      if (remote(c))
-        receive(c);  // the setup's answer
-      else
-        get_outputs(c);
-    propagate();
-  });
-  for (auto& inst : instances_)
-    if (inst) inst->exit_initialization_mode();
-  if (cluster_) {
-    for (int c = 0; c < n; ++c)
-      if (remote(c)) cluster_->activate(node_of_[c], slot_[c]);
-    for (int node = 0; node < cluster_->size(); ++node)
-      cluster_->send(node, dds::Op::exit_init, -1, scenario_.time.start_ns);
-    cluster_->wait();
-    named([&] {
-      for (int c = 0; c < n; ++c)
-        if (remote(c) && cluster_->reply(node_of_[c]).status == dds::status_failed) receive(c);
-    });
+  for (size_t c = 0; c < plan_.components.size(); ++c) copy_outputs(static_cast<int>(c));
+  propagate();
+  exit_initialization();
+  propagate();
+}
+
+int CoSimulation::jacobi_step(Loop& loop) {
+  // Everyone steps on the outputs of the last communication point: every group's inputs set
+  // and its call started (the calls run at once), then every group's answer read.
+  const int n = static_cast<int>(plan_.components.size());
+  for (int c = 0; c < n; ++c) {
+    if (!loop.steps_now(c)) continue;
+    loop.current = c;
+    stage(c, loop.span_ns(c));
+    called_[group_of_[c]] = 1;
   }
-  named([&] { propagate(); });
+  for (size_t g = 0; g < groups_.size(); ++g)
+    if (called_[g]) groups_[g]->start(Act::step, loop.k, loop.t_ns, false);
+  for (size_t g = 0; g < groups_.size(); ++g) {
+    if (!called_[g]) continue;
+    called_[g] = 0;
+    // A group lost while the master waited for several names its component, if it has one.
+    loop.current = group_members_[g].size() == 1 ? group_members_[g][0] : -1;
+    answer_[g] = &groups_[g]->finish();
+  }
+  int discarded = -1;
+  for (int c = 0; c < n; ++c) {
+    if (!loop.steps_now(c)) continue;
+    loop.current = c;
+    for (StepObserver* o : loop.observers)
+      o->component_stepped(c, answer_[group_of_[c]]->wall_s[member_of_[c]]);
+    if (receive(c) == fmi2Discard && discarded < 0) discarded = c;
+  }
+  return discarded;
+}
+
+int CoSimulation::gauss_seidel_step(Loop& loop) {
+  const std::vector<int>& order = plan_.order;
+  const auto idle = [&](int c) { return !loop.steps_now(c); };
+  for (size_t i = 0; i < order.size();) {
+    const int c = order[i];
+    if (idle(c)) {
+      ++i;
+      continue;
+    }
+    // One call at the run's place in the order, for the components of one group that come
+    // next (fed each other's fresh outputs in the group).
+    const size_t end = same_group_run(order, i, idle);
+    for (size_t j = i; j < end; ++j)
+      if (!idle(order[j])) stage(order[j], loop.span_ns(order[j]));
+    const int g = group_of_[c];
+    loop.current = c;
+    groups_[g]->start(Act::step, loop.k, loop.t_ns, true);
+    answer_[g] = &groups_[g]->finish();
+    for (size_t j = i; j < end; ++j) {
+      const int m = order[j];
+      if (idle(m)) continue;
+      loop.current = m;
+      for (StepObserver* o : loop.observers)
+        o->component_stepped(m, answer_[g]->wall_s[member_of_[m]]);
+      if (receive(m) == fmi2Discard) return m;  // its outputs, unless it discarded the step
+    }
+    i = end;
+  }
+  return -1;
+}
+
+void CoSimulation::report_discard(Loop& loop, int c, RunSummary& summary) const {
+  const CallResult& r = *answer_[group_of_[c]];
+  const std::string& name = plan_.components[c].name;
+  char buf[256];
+  std::snprintf(buf, sizeof buf, " at step %lld (t = %s s)", static_cast<long long>(loop.k),
+                format_time_ns(loop.t_ns).c_str());
+  const std::optional<double>& last = r.last_successful_time;
+  if (r.terminated) {
+    summary.ended_by_component = true;
+    summary.failure = "component '" + name + "' ended the simulation" + buf +
+                      (last ? " (last successful time " + std::to_string(*last) + " s)" : "");
+  } else {
+    summary.failed = true;
+    summary.failure = "component '" + name + "' returned fmi2Discard" + buf +
+                      ": the fixed-step master does not retry a step";
+  }
+}
+
+void CoSimulation::notify(Loop& loop, const StepPoint& point) {
+  for (StepObserver* o : loop.observers) o->after_step(point, *this);
 }
 
 RunSummary CoSimulation::run(ResultWriter& results, const RunOptions& options,
-                             const StepObserver& observer) {
+                             const std::vector<StepObserver*>& observers) {
   RunSummary summary;
   const std::int64_t start = scenario_.time.start_ns, step = scenario_.time.step_ns;
-  const std::int64_t steps = (scenario_.time.stop_ns - start) / step;
-  summary.steps_planned = steps;
-  summary.realtime = options.realtime;
-  const int n = static_cast<int>(plan_.components.size());
-  for (const auto& c : plan_.components) summary.components.push_back({c.name, 0, 0, 0});
-
-  // Macro-step wall times for the percentiles; thinned on very long runs.
-  const std::int64_t keep_every = std::max<std::int64_t>(1, steps / 2'000'000);
-  std::vector<float> step_times;
-  step_times.reserve(static_cast<size_t>(steps / keep_every + 1));
-
-  const std::vector<int>& order = plan_.order;
-  std::vector<int> natural(n);
-  for (int c = 0; c < n; ++c) natural[c] = c;
+  Loop loop(plan_);
+  loop.steps = summary.steps_planned = (scenario_.time.stop_ns - start) / step;
+  loop.step_ns = step;
+  loop.observers = observers;
+  StepStatistics statistics(loop.steps, plan_.names());
+  std::optional<RealTimePacing> pacing;
+  std::optional<ProgressLine> progress;
+  loop.observers.push_back(&statistics);
+  if (options.realtime) loop.observers.push_back(&pacing.emplace(start, options.speed));
+  if (options.progress)
+    loop.observers.push_back(&progress.emplace(start, scenario_.time.stop_ns, loop.steps));
+  std::fill(called_.begin(), called_.end(), 0);
+  loop_ = &loop;
   const bool jacobi = scenario_.algorithm == Algorithm::jacobi;
-  const std::vector<int>& sequence = jacobi ? natural : order;
 
   record(results, start);
-  if (observer) observer(start, 0);
-
-  const double wall0 = now_s();
-  double last_progress = wall0;
-  std::int64_t k = 0;
-  int current = -1;
+  notify(loop, {0, start, 0});
   try {
-    for (k = 0; k < steps; ++k) {
-      const double step_wall0 = now_s();
-      const std::int64_t t_ns = start + k * step;
-      auto steps_now = [&](int c) { return k % plan_.components[c].rate == 0; };
-      auto span_ns = [&](int c) {
-        return std::min<std::int64_t>(plan_.components[c].rate, steps - k) * step;
-      };
-      auto account = [&](int c, double dt) {
-        auto& timing = summary.components[c];
-        ++timing.steps;
-        timing.total_s += dt;
-        timing.max_s = std::max(timing.max_s, dt);
-      };
-      auto advance = [&](int c) {
-        current = c;
-        const double w0 = now_s();
-        const fmi2Status st = instances_[c]->do_step(seconds(t_ns), seconds(span_ns(c)));
-        account(c, now_s() - w0);
-        return st;
-      };
-      fmi2Status worst = fmi2OK;
-      int discarded = -1;
-      if (jacobi) {
-        // Everyone steps on the outputs of the last communication point: set all, step all
-        // (independent, so they may run in parallel), then read all. Nodes get their
-        // commands first (one per node) and step in parallel with the local components.
-        for (int c : sequence) {
-          if (!steps_now(c)) continue;
-          current = c;
-          if (remote(c)) {
-            stage(c, span_ns(c));
-            node_sent_[node_of_[c]] = 1;
-          } else {
-            set_inputs(c);
-          }
-        }
-        for (size_t node = 0; node < node_sent_.size(); ++node)
-          if (node_sent_[node]) cluster_->send(static_cast<int>(node), dds::Op::step, k, t_ns);
-        const double sent = now_s();
-        for (int c : sequence)
-          if (steps_now(c) && !remote(c)) {
-            const fmi2Status st = advance(c);
-            if (st == fmi2Discard && discarded < 0) discarded = c;
-            worst = std::max(worst, st);
-          }
-        if (cluster_) {
-          current = -1;  // a lost node names itself
-          cluster_->wait();
-          const double dt = now_s() - sent;
-          for (int c : sequence)
-            if (steps_now(c) && remote(c)) account(c, dt);
-          std::fill(node_sent_.begin(), node_sent_.end(), 0);
-        }
-        for (int c : sequence) {
-          if (!steps_now(c)) continue;
-          current = c;
-          if (remote(c)) {
-            const fmi2Status st = receive(c);
-            if (st == fmi2Discard && discarded < 0) discarded = c;
-            worst = std::max(worst, st);
-          } else {
-            get_outputs(c);
-          }
-        }
-      } else {
-        const auto idle = [&](int c) { return !steps_now(c); };
-        for (size_t i = 0; i < sequence.size();) {
-          const int c = sequence[i];
-          if (!steps_now(c)) {
-            ++i;
-            continue;
-          }
-          current = c;
-          if (!remote(c)) {
-            set_inputs(c);
-            const fmi2Status st = advance(c);
-            ++i;
-            if (st == fmi2Discard) {
-              discarded = c;
-              worst = st;
-              break;
-            }
-            get_outputs(c);
-            continue;
-          }
-          // The node's round trip at its place in the order, for the run of components on
-          // it that come next (fed each other's fresh outputs on the node).
-          const size_t end = same_node_run(sequence, i, idle);
-          for (size_t j = i; j < end; ++j)
-            if (steps_now(sequence[j])) stage(sequence[j], span_ns(sequence[j]));
-          const double w0 = now_s();
-          cluster_->send(node_of_[c], dds::Op::step, k, t_ns, true);
-          cluster_->wait();
-          const double dt = now_s() - w0;
-          for (size_t j = i; j < end && discarded < 0; ++j) {
-            const int m = sequence[j];
-            if (!steps_now(m)) continue;
-            current = m;
-            account(m, dt);
-            if (receive(m) == fmi2Discard) {  // its outputs, unless it discarded the step
-              discarded = m;
-              worst = fmi2Discard;
-            }
-          }
-          i = end;
-          if (discarded >= 0) break;
-        }
-      }
+    for (loop.k = 0; loop.k < loop.steps && !loop.stopped; ++loop.k) {
+      loop.t_ns = start + loop.k * step;
+      for (StepObserver* o : loop.observers) o->before_step(loop.k, loop.t_ns);
+      const int discarded = jacobi ? jacobi_step(loop) : gauss_seidel_step(loop);
       if (discarded >= 0) {
-        std::optional<bool> terminated;
-        std::optional<double> last;
-        if (remote(discarded)) {
-          const dds::NodeReply& r = cluster_->reply(node_of_[discarded]);
-          terminated = r.terminated;
-          if (r.has_last_time) last = r.last_successful_time;
-        } else {
-          FmuInstance& inst = *instances_[discarded];
-          terminated = inst.terminated_status();
-          last = inst.last_successful_time();
-        }
-        const std::string& name = plan_.components[discarded].name;
-        char buf[256];
-        std::snprintf(buf, sizeof buf, " at step %lld (t = %s s)", static_cast<long long>(k),
-                      format_time_ns(t_ns).c_str());
-        if (terminated.value_or(false)) {
-          summary.ended_by_component = true;
-          summary.failure = "component '" + name + "' ended the simulation" + buf +
-                            (last ? " (last successful time " + std::to_string(*last) + " s)" : "");
-        } else {
-          summary.failed = true;
-          summary.failure = "component '" + name + "' returned fmi2Discard" + buf +
-                            ": the fixed-step master does not retry a step";
-        }
+        report_discard(loop, discarded, summary);
         break;
       }
-      const std::int64_t t_next = t_ns + step;
-      if ((k + 1) % scenario_.record.every == 0 || k + 1 == steps) record(results, t_next);
-      if (observer) observer(t_next, step);
+      const std::int64_t t_next = loop.t_ns + step;
+      if ((loop.k + 1) % scenario_.record.every == 0 || loop.k + 1 == loop.steps)
+        record(results, t_next);
+      notify(loop, {loop.k + 1, t_next, step});
       ++summary.steps_done;
-
-      const double end = now_s();
-      if (k % keep_every == 0) step_times.push_back(static_cast<float>(end - step_wall0));
-      if (options.realtime) {
-        const double deadline = wall0 + seconds(t_next - start) / options.speed;
-        if (end > deadline) {
-          ++summary.overruns;
-        } else {
-          std::this_thread::sleep_for(std::chrono::duration<double>(deadline - end));
-        }
-      }
-      if (options.progress && end - last_progress > 0.2) {
-        last_progress = end;
-        std::fprintf(stderr, "\r  t = %9.3f / %.3f s   %5.1f%%   RTF %.1f   ", seconds(t_next),
-                     seconds(scenario_.time.stop_ns),
-                     100.0 * static_cast<double>(k + 1) / static_cast<double>(steps),
-                     seconds(t_next - start) / (end - wall0));
-      }
     }
   } catch (const std::exception& e) {
-    // A node lost while the master waited for several (Jacobi) names itself; a node's
-    // failure names the component it was in.
-    if (const auto* lost = dynamic_cast<const dds::NodeLost*>(&e);
-        lost && current < 0 && node_members_[lost->node].size() == 1)
-      current = node_members_[lost->node][0];
-    if (const auto* failure = dynamic_cast<const RemoteFailure*>(&e)) current = failure->component;
+    int current = loop.current;
+    if (const auto* failure = dynamic_cast<const ComponentFailure*>(&e))
+      current = failure->component;
     summary.failed = true;
-    const std::int64_t t_ns = start + k * step;
+    const std::int64_t t_ns = start + loop.k * step;
     summary.failure = (current >= 0 ? "component '" + plan_.components[current].name + "' failed"
                                     : std::string("the run failed")) +
-                      " at step " + std::to_string(k) + " (t = " + format_time_ns(t_ns) +
+                      " at step " + std::to_string(loop.k) + " (t = " + format_time_ns(t_ns) +
                       " s): " + e.what();
   }
-  if (options.progress) std::fprintf(stderr, "\r%78s\r", "");
-
-  summary.wall_s = now_s() - wall0;
-  summary.simulated_s = seconds(summary.steps_done * step);
-  summary.real_time_factor = summary.wall_s > 0 ? summary.simulated_s / summary.wall_s : 0;
-  if (!step_times.empty()) {
-    std::sort(step_times.begin(), step_times.end());
-    auto pct = [&](double p) {
-      return static_cast<double>(step_times[std::min(
-          step_times.size() - 1, static_cast<size_t>(p * static_cast<double>(step_times.size())))]);
-    };
-    summary.step_p50_s = pct(0.5);
-    summary.step_p99_s = pct(0.99);
-    summary.step_max_s = static_cast<double>(step_times.back());
+  if (loop.stopped && !summary.failed) {
+    summary.stopped = true;
+    const std::int64_t t_ns = start + summary.steps_done * step;
+    summary.failure = "the run was stopped at t = " + format_time_ns(t_ns) + " s (after " +
+                      std::to_string(summary.steps_done) + " steps): " + loop.stop_reason;
   }
+  loop_ = nullptr;
+  summary.simulated_s = seconds(summary.steps_done * step);
+  for (StepObserver* o : loop.observers) o->finished(summary);
   return summary;
+}
+
+void CoSimulation::stop(const std::string& reason) {
+  if (!loop_) throw std::logic_error("stop() outside a run");
+  loop_->stopped = true;
+  loop_->stop_reason = reason;
+}
+
+void CoSimulation::check_settable(const VariableRef& v, bool real) const {
+  if (v.component < 0 || v.component >= static_cast<int>(plan_.components.size()) || !v.variable)
+    throw std::invalid_argument("not a variable of this run");
+  const ScalarVariable& var = *v.variable;
+  const std::string& component = plan_.components[v.component].name;
+  if (real != (var.type == VarType::real) || (!real && !is_integer(var) && !is_boolean(var)))
+    throw std::invalid_argument(component + "." + var.name + " is " +
+                                std::string(to_string(var.type)) + ", not " +
+                                (real ? "Real" : "Integer, Enumeration or Boolean"));
+  const bool tunable =
+      var.causality == Causality::parameter && var.variability == Variability::tunable;
+  if (var.causality != Causality::input && !tunable)
+    throw std::invalid_argument(component + "." + var.name + " cannot be set (causality " +
+                                std::string(to_string(var.causality)) + ", variability " +
+                                std::string(to_string(var.variability)) +
+                                "): only an input or a tunable parameter can");
+  for (const auto& l : plan_.links)
+    if (l.to.component == v.component &&
+        (l.to.variable == &var || (l.to.variable->vr == var.vr && l.to.variable->type == var.type)))
+      throw std::invalid_argument(component + "." + var.name +
+                                  " is fed by a connection, which sets it every step");
+}
+
+void CoSimulation::set_real(const VariableRef& variable, double value) {
+  check_settable(variable, true);
+  const int c = variable.component;
+  groups_[group_of_[c]]->set_real(member_of_[c], variable.variable->vr, value);
+}
+
+void CoSimulation::set_integer(const VariableRef& variable, int value) {
+  check_settable(variable, false);
+  const int c = variable.component;
+  groups_[group_of_[c]]->set_integer(member_of_[c], variable.variable->vr, value,
+                                     is_boolean(*variable.variable));
 }
 
 }  // namespace lifeline::master

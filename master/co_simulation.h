@@ -3,21 +3,21 @@
 // Jacobi-style (everyone steps on the outputs of the last communication point) or
 // Gauss-Seidel-style (in the order derived from the graph, each on the freshest values).
 // A component with rate divider k steps every k-th macro-step with k times the step.
+// The components live in component groups (component_group.h), in this process or on other
+// hosts; the algorithm only calls groups. Whatever watches or steers the run between steps
+// is a StepObserver (step_observer.h).
 #pragma once
 
 #include <cstdint>
-#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "component_group.h"
 #include "fmu.h"
 #include "result_writer.h"
+#include "step_observer.h"
 #include "wiring.h"
-
-namespace lifeline::dds {
-class Cluster;
-}
 
 namespace lifeline::master {
 
@@ -34,90 +34,83 @@ struct RunOptions {
   bool progress = false;  // a one-line progress display on stderr
 };
 
-struct ComponentTiming {
-  std::string name;
-  std::int64_t steps = 0;
-  double total_s = 0, max_s = 0;
-};
-
-struct RunSummary {
-  std::int64_t steps_planned = 0, steps_done = 0;
-  double simulated_s = 0, wall_s = 0, real_time_factor = 0;
-  bool realtime = false;
-  std::int64_t overruns = 0;  // macro-steps finished after their deadline (realtime only)
-  double step_p50_s = 0, step_p99_s = 0, step_max_s = 0;
-  std::vector<ComponentTiming> components;
-  bool failed = false;
-  bool ended_by_component = false;  // a component asked to terminate (Discard + Terminated)
-  std::string failure;              // names the component, the step and the time
-};
-
-// Called after every macro-step with the time reached and the step taken.
-using StepObserver = std::function<void(std::int64_t t_ns, std::int64_t h_ns)>;
-
-class CoSimulation {
+class CoSimulation : private StepControl {
  public:
   CoSimulation(const Scenario& scenario, Plan& plan, FmuLogSink sink);
   ~CoSimulation();
 
-  // Places component c on the node named node_of[c] in `cluster` ("": in this process);
-  // components on one node share it. Call before initialize(); the cluster must outlive the
-  // run. The algorithm is the same, so results are the same bit for bit: Jacobi makes one
-  // round trip per node per macro-step, all nodes in parallel; Gauss-Seidel one per run of
-  // consecutive components (in its order) on the same node, which steps them in order
+  // Places component c in the group named group_of[c] on `host` ("": in this process);
+  // components given one name share a group. Call before initialize(); the host must
+  // outlive the run. The algorithm is the same, so results are the same bit for bit:
+  // Jacobi makes one call per group per macro-step, all groups at once; Gauss-Seidel one per
+  // run of consecutive components (in its order) of one group, which steps them in order
   // and feeds each the fresh outputs of those before it.
-  void distribute(dds::Cluster& cluster, const std::vector<std::string>& node_of);
-  // Every component on a node of its own, named after the component.
-  void distribute(dds::Cluster& cluster);
-  // How long initialize() waits for the nodes to appear and answer their setup (default 20 s).
-  void set_node_timeout(double seconds) { node_timeout_s_ = seconds; }
+  void distribute(GroupHost& host, const std::vector<std::string>& group_of);
+  // Every component in a group of its own, named after the component.
+  void distribute(GroupHost& host);
 
   // Instantiate, set parameters, initialise (throws FmiError / ScenarioError naming the
   // component and the parameter).
   void initialize();
 
-  // Runs to the stop time or the first failure; rows go to `results` as they are made.
-  RunSummary run(ResultWriter& results, const RunOptions& options, const StepObserver& observer);
+  // Runs to the stop time, the first failure or an observer's stop; rows go to `results` as
+  // they are made. The observers are called in their order, then the run's statistics, its
+  // pacing (options.realtime) and its progress line (options.progress).
+  RunSummary run(ResultWriter& results, const RunOptions& options,
+                 const std::vector<StepObserver*>& observers = {});
 
   ValueSource source(const VariableRef& v) const;
   std::vector<std::string> column_names() const;  // of plan.recorded, as "component.variable"
 
  private:
   struct Exchange;
-  void set_inputs(int c);
-  void get_outputs(int c);
+  struct Loop;
+  void place(GroupHost* host, const std::vector<std::string>& group_of);
+  // The group's members and links; sets its components' slots.
+  GroupSpec group_spec(int group);
+  std::vector<GroupLink> group_links(int group) const;
   void record(ResultWriter& results, std::int64_t t_ns);
-  void instantiate_local();
-  void setup_nodes();
-  bool remote(int c) const { return node_of_[c] >= 0; }
-  // Copies c's inputs into its node's next command and marks it active there.
-  void stage(int c, std::int64_t h_ns);
-  // After the node answered: throws RemoteFailure if c's node failed, else copies c's
-  // outputs (unless c discarded the step) and returns c's status.
+  // Copies c's inputs into its group's next call and adds c to it.
+  void stage(int c, std::int64_t step_ns);
+  // After c's group answered: throws ComponentFailure if the call failed, else copies c's
+  // outputs into the exchange (unless c discarded the step) and returns c's status.
   fmi2Status receive(int c);
-  // The end of the run of components from sequence[i] on that are on the same node as
+  void copy_outputs(int c);
+  // The end of the run of components from sequence[i] on that are in the group of
   // sequence[i] (skipping those `skip` says do not act now).
   template <class Skip>
-  std::size_t same_node_run(const std::vector<int>& sequence, std::size_t i, Skip skip) const;
+  std::size_t same_group_run(const std::vector<int>& sequence, std::size_t i, Skip skip) const;
+  void set_up_groups();
   // Initialisation's propagation in Gauss-Seidel order: each component's inputs set, its
-  // outputs read, one round trip per run of components on one node.
+  // outputs read, one call per run of components of one group.
   void propagate();
+  void exit_initialization();
+  // One macro-step; the component that discarded it, or -1.
+  int jacobi_step(Loop& loop);
+  int gauss_seidel_step(Loop& loop);
+  void report_discard(Loop& loop, int c, RunSummary& summary) const;
+  void notify(Loop& loop, const StepPoint& point);
+
+  // StepControl, for the observers.
+  void stop(const std::string& reason) override;
+  void set_real(const VariableRef& variable, double value) override;
+  void set_integer(const VariableRef& variable, int value) override;
+  void check_settable(const VariableRef& variable, bool real) const;
 
   const Scenario& scenario_;
   Plan& plan_;
   FmuLogSink sink_;
-  std::vector<std::unique_ptr<FmuInstance>> instances_;
   std::vector<Exchange> exchange_;
   std::vector<double> reals_;  // every output's current value, slot per variable
   std::vector<int> integers_;
   std::vector<ValueSource> recorded_;
   std::vector<double> row_;
-  dds::Cluster* cluster_ = nullptr;
-  std::vector<int> node_of_;                    // per component: its node in cluster_, or -1
-  std::vector<int> slot_;                       // per component: its index on its node
-  std::vector<std::vector<int>> node_members_;  // per node: its components, by slot
-  std::vector<char> node_sent_;                 // per node: a command is out (Jacobi)
-  double node_timeout_s_ = 20.0;
+  std::vector<std::unique_ptr<ComponentGroup>> groups_;  // the one in this process first
+  std::vector<std::vector<int>> group_members_;          // per group: its components
+  std::vector<int> group_of_, member_of_;                // per component
+  std::vector<const CallResult*> answer_;                // per group: its last call's result
+  std::vector<char> called_;                             // per group: a call is out (Jacobi)
+  Loop* loop_ = nullptr;                                 // the run under way
 };
 
 }  // namespace lifeline::master

@@ -74,7 +74,7 @@ struct MeasureResult {
   double final = 0;
 };
 
-class DivergenceStudy {
+class DivergenceStudy : public StepObserver {
  public:
   // Points per plotted line: each is the largest value of its share of the macro-steps.
   static constexpr int kPlotPoints = 2000;
@@ -91,6 +91,7 @@ class DivergenceStudy {
 
   // After every macro-step (h_ns = 0 for the initial point). Allocates nothing.
   void observe(std::int64_t t_ns, std::int64_t h_ns);
+  void after_step(const StepPoint& p, StepControl&) override { observe(p.t_ns, p.h_ns); }
 
   std::vector<MeasureResult> results() const;  // in column order
   // The largest divergence of "pair.variable"; absent if unknown or never observed.

@@ -25,11 +25,12 @@ struct CriterionResult {
   bool passed = false;
 };
 
-class DrillScore {
+class DrillScore : public StepObserver {
  public:
   DrillScore(const Scenario& scenario, const Plan& plan, const CoSimulation& sim);
   // After every macro-step (h_ns = 0 for the initial point). Allocates nothing.
   void observe(std::int64_t t_ns, std::int64_t h_ns);
+  void after_step(const StepPoint& p, StepControl&) override { observe(p.t_ns, p.h_ns); }
   std::vector<MetricValue> metrics() const;
   std::vector<CriterionResult> criteria() const;
   bool passed() const;  // every criterion holds (true when there are none)

@@ -138,7 +138,7 @@ void add_run_command(CLI::App& app, int& exit_code) {
         dds::Network network{o->dds_interface, o->dds_peers};
         cluster = std::make_unique<dds::Cluster>(run_id, domain, tag, network);
         sim->distribute(*cluster, node_of);
-        sim->set_node_timeout(o->node_timeout);
+        cluster->set_setup_timeout(o->node_timeout);
         if (spawn) {
           const std::string exe = std::filesystem::read_symlink("/proc/self/exe").string();
           nodes = std::make_unique<dds::NodeProcesses>();
@@ -182,10 +182,9 @@ void add_run_command(CLI::App& app, int& exit_code) {
     options.realtime = o->realtime;
     options.speed = o->speed;
     options.progress = !o->no_progress && ::isatty(STDERR_FILENO);
-    master::RunSummary summary = sim->run(results, options, [&](std::int64_t t, std::int64_t h) {
-      score.observe(t, h);
-      if (study) study->observe(t, h);
-    });
+    std::vector<master::StepObserver*> observers = {&score};
+    if (study) observers.push_back(study.get());
+    master::RunSummary summary = sim->run(results, options, observers);
     if (cluster) {
       cluster->drain_log();
       std::uint64_t rejected = 0;

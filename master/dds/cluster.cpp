@@ -6,6 +6,7 @@
 #include <iterator>
 
 #include "lifeline.h"
+#include "node_group.h"
 
 namespace lifeline::dds {
 
@@ -19,31 +20,17 @@ std::string seconds_text(double s) {
 
 }  // namespace
 
-std::vector<ValueSlots> value_slots(const std::vector<NodeComponent>& components,
-                                    ValueSlots* totals) {
-  std::vector<ValueSlots> slots;
-  ValueSlots at;
-  for (const auto& c : components) {
-    slots.push_back(at);
-    at.in_real += c.in_real.size();
-    at.in_int += c.in_int.size() + c.in_bool.size();
-    at.out_real += c.out_real.size();
-    at.out_int += c.out_int.size() + c.out_bool.size();
-  }
-  if (totals) *totals = at;
-  return slots;
-}
-
 struct Cluster::Node {
   std::string name;
-  std::vector<NodeComponent> components;
-  std::vector<NodeLink> links;
+  std::vector<master::MemberSpec> components;
+  std::vector<master::GroupLink> links;
   std::vector<std::vector<std::uint8_t>> archives;  // per component; empty for a folder
   std::vector<std::string> fmu_names;               // per component, the archive's file name
   Writer setup_writer, command_writer;
   std::vector<std::int32_t> active;  // capacity: one per component
   std::vector<std::int64_t> step_ns;
   std::uint32_t active_count = 0;
+  std::vector<lifeline_dds_VariableValue> sets;  // for the next command
   std::vector<double> reals;
   std::vector<int> integers;
   lifeline_dds_StepCommand command{};
@@ -76,8 +63,8 @@ Cluster::~Cluster() {
   stop_all();
 }
 
-int Cluster::add_node(const std::string& name, std::vector<NodeComponent> components,
-                      std::vector<NodeLink> links) {
+int Cluster::add_node(const std::string& name, std::vector<master::MemberSpec> components,
+                      std::vector<master::GroupLink> links) {
   auto n = std::make_unique<Node>();
   n->name = name;
   n->links = std::move(links);
@@ -95,8 +82,8 @@ int Cluster::add_node(const std::string& name, std::vector<NodeComponent> compon
   }
   n->setup_writer = make_writer(participant_, setup_topic_, qos_, node_partition(name));
   n->command_writer = make_writer(participant_, command_topic_, qos_, node_partition(name));
-  ValueSlots size;
-  value_slots(components, &size);
+  master::MemberSlots size;
+  master::member_slots(components, &size);
   n->components = std::move(components);
   n->step_ns.assign(n->components.size(), 0);
   n->active.assign(n->components.size(), 0);
@@ -105,6 +92,7 @@ int Cluster::add_node(const std::string& name, std::vector<NodeComponent> compon
   n->reply.reals.assign(size.out_real, 0.0);
   n->reply.integers.assign(size.out_int, 0);
   n->reply.message.reserve(256);
+  n->sets.reserve(16);
   n->command.node_index = static_cast<std::int32_t>(nodes_.size());
   n->command.run_id = run_id_;
   point(n->command.step_ns, n->step_ns);
@@ -113,6 +101,17 @@ int Cluster::add_node(const std::string& name, std::vector<NodeComponent> compon
   point(n->command.integers, n->integers);
   nodes_.push_back(std::move(n));
   return static_cast<int>(nodes_.size()) - 1;
+}
+
+std::unique_ptr<master::ComponentGroup> Cluster::make_group(const std::string& name,
+                                                            master::GroupSpec spec,
+                                                            std::int64_t call_timeout_ns,
+                                                            master::FmuLogSink log) {
+  set_round_trip_timeout(call_timeout_ns);
+  set_log_sink(std::move(log));
+  const int members = static_cast<int>(spec.members.size());
+  const int node = add_node(name, std::move(spec.members), std::move(spec.links));
+  return std::make_unique<NodeGroup>(*this, node, members);
 }
 
 const std::string& Cluster::name(int node) const {
@@ -129,11 +128,11 @@ std::string Cluster::describe(int node) const {
 
 void Cluster::write_setup(int i, double start_time, double stop_time) {
   Node& n = *nodes_[i];
-  // Views into the NodeComponents, which outlive the write.
+  // Views into the MemberSpecs, which outlive the write.
   std::vector<lifeline_dds_ComponentSetup> comps(n.components.size());
   std::vector<std::vector<lifeline_dds_Parameter>> params(n.components.size());
   for (std::size_t j = 0; j < n.components.size(); ++j) {
-    NodeComponent& c = n.components[j];
+    master::MemberSpec& c = n.components[j];
     lifeline_dds_ComponentSetup& cs = comps[j];
     cs.instance = c.instance.data();
     cs.fmu_name = n.fmu_names[j].data();
@@ -156,13 +155,17 @@ void Cluster::write_setup(int i, double start_time, double stop_time) {
   s.stop_time = stop_time;
   point(s.components, comps);
   std::vector<lifeline_dds_LocalLink> links;
-  for (const NodeLink& l : n.links)
-    links.push_back({l.integer, l.from_output, l.to_input, l.from_component, l.to_component});
+  for (const master::GroupLink& l : n.links)
+    links.push_back({l.integer, l.from_output, l.to_input, l.from_member, l.to_member});
   point(s.links, links);
   check(dds_write(n.setup_writer.get(), &s), "dds_write");
 }
 
 void Cluster::setup(double start_time, double stop_time, double timeout_s) {
+  setup(start_time, stop_time, timeout_s, true);
+}
+
+void Cluster::setup(double start_time, double stop_time, double timeout_s, bool check) {
   const dds_time_t deadline = dds_time() + static_cast<dds_duration_t>(timeout_s * 1e9);
   // Volatile topics: a sample written before its reader matched is lost, so match first,
   // both ways (our writers to the nodes' readers, the nodes' result writers to our reader).
@@ -198,8 +201,17 @@ void Cluster::setup(double start_time, double stop_time, double timeout_s) {
         if (nodes_[i]->pending) write_setup(i, start_time, stop_time);
   }
   drain_log();
-  for (int i = 0; i < size(); ++i)
-    if (nodes_[i]->reply.status == status_failed) throw_setup_failure(i);
+  set_up_ = true;
+  if (check)
+    for (int i = 0; i < size(); ++i) check_setup(i);
+}
+
+void Cluster::set_up_once(double start_time, double stop_time) {
+  if (!set_up_) setup(start_time, stop_time, setup_timeout_s_, false);
+}
+
+void Cluster::check_setup(int i) const {
+  if (nodes_[i]->reply.status == status_failed) throw_setup_failure(i);
 }
 
 void Cluster::throw_setup_failure(int i) const {
@@ -207,7 +219,7 @@ void Cluster::throw_setup_failure(int i) const {
   const Node& n = *nodes_[i];
   std::string what = describe(i) + ": setup failed: ";
   if (r.component >= 0 && r.component < static_cast<int>(n.components.size())) {
-    const NodeComponent& c = n.components[r.component];
+    const master::MemberSpec& c = n.components[r.component];
     what += "component '" + c.instance + "'";
     if (r.parameter >= 0 && r.parameter < static_cast<int>(c.parameters.size()))
       what += ", parameter " + c.parameters[r.parameter].first + " = " +
@@ -234,8 +246,14 @@ void Cluster::activate(int node, int component, std::int64_t step_ns) {
   ++n.active_count;
 }
 
+void Cluster::set_value(int node, int component, fmi2ValueReference vr, int type, double real,
+                        int integer) {
+  nodes_[node]->sets.push_back({component, vr, type, real, integer});
+}
+
 void Cluster::send(int node, Op op, std::int64_t step, std::int64_t time_ns, bool fresh) {
   Node& n = *nodes_[node];
+  point(n.command.sets, n.sets);
   n.command.active._length = n.command.step_ns._length = n.active_count;
   n.active_count = 0;
   n.command.fresh = fresh;
@@ -244,6 +262,7 @@ void Cluster::send(int node, Op op, std::int64_t step, std::int64_t time_ns, boo
   n.command.op = static_cast<std::int32_t>(op);
   n.command.time_ns = time_ns;
   check(dds_write(n.command_writer.get(), &n.command), "dds_write");
+  n.sets.clear();
   if (op != Op::stop && !n.pending) {
     n.pending = true;
     ++pending_;
@@ -251,20 +270,30 @@ void Cluster::send(int node, Op op, std::int64_t step, std::int64_t time_ns, boo
 }
 
 void Cluster::wait() {
+  wait_for(-1);
+}
+
+void Cluster::wait(int node) {
+  wait_for(node);
+}
+
+void Cluster::wait_for(int node) {
+  const auto done = [&] { return node < 0 ? pending_ == 0 : !nodes_[node]->pending; };
   const dds_time_t deadline = dds_time() + round_trip_timeout_ns_;
   // FMU log messages are rare: looked for every 64th round trip, not in every one.
   if ((++round_trips_ & 63) == 0) drain_log();
   for (;;) {
     drain();
-    if (pending_ == 0) return;
+    if (done()) return;
     check_liveliness();
     if (!waitset_.wait_until(deadline)) {
       drain();  // an answer that came in with the deadline still counts
-      if (pending_ == 0) return;
+      if (done()) return;
       drain_log();  // the hung component's last words
       char limit[64];
       std::snprintf(limit, sizeof limit, " did not answer within %g s (step timeout)",
                     static_cast<double>(round_trip_timeout_ns_) / 1e9);
+      if (node >= 0) lose(node, describe(node) + limit);
       for (int i = 0; i < size(); ++i)
         if (nodes_[i]->pending) lose(i, describe(i) + limit);
     }

@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "component_group.h"
 #include "fmi2.h"
 #include "fmu.h"
 #include "protocol.h"
@@ -18,34 +19,8 @@
 
 namespace lifeline::dds {
 
-// What a node is told about one component it hosts; value references in exchange order.
-// The FMU file is read and sent with the setup (an unpacked folder goes as its path).
-struct NodeComponent {
-  std::string instance;
-  std::filesystem::path fmu_file;
-  std::vector<std::pair<std::string, std::string>> parameters;  // name, text
-  std::vector<fmi2ValueReference> in_real, in_int, in_bool, out_real, out_int, out_bool;
-};
-
-// Where one component's values sit in its node's command and result vectors (integers: its
-// Integer values, then its Boolean ones).
-struct ValueSlots {
-  std::size_t in_real = 0, in_int = 0, out_real = 0, out_int = 0;
-};
-// Each component's slots, in order; *totals gets the vectors' sizes.
-std::vector<ValueSlots> value_slots(const std::vector<NodeComponent>& components,
-                                    ValueSlots* totals = nullptr);
-
-// A connection between two components of one node, by position in the node's vectors
-// (integer: the Integer-then-Boolean vector); applied in commands sent `fresh`.
-struct NodeLink {
-  bool integer = false;
-  std::uint32_t from_output = 0, to_input = 0;
-  std::int32_t from_component = 0, to_component = 0;
-};
-
 // A node's setup that failed: on the node's component `component` (-1: the node as a
-// whole) and, when setting a parameter failed, its index in NodeComponent::parameters.
+// whole) and, when setting a parameter failed, its index in MemberSpec::parameters.
 struct SetupFailed : std::runtime_error {
   SetupFailed(const std::string& what, int node_, int component_, int parameter_)
       : std::runtime_error(what), node(node_), component(component_), parameter(parameter_) {}
@@ -69,17 +44,27 @@ struct NodeLost : std::runtime_error {
   int node;
 };
 
-class Cluster {
+// The nodes of one run: it hosts the master's groups that are not in its process
+// (master::GroupHost), each on a node (node_group.h).
+class Cluster : public master::GroupHost {
  public:
   Cluster(std::uint64_t run_id, dds_domainid_t domain, const std::string& tag,
           const Network& network = {});
-  ~Cluster();  // tells every node to stop
+  ~Cluster() override;  // tells every node to stop
   Cluster(const Cluster&) = delete;
   Cluster& operator=(const Cluster&) = delete;
 
-  int add_node(const std::string& name, std::vector<NodeComponent> components,
-               std::vector<NodeLink> links = {});
+  // A node told about its components (a master::GroupSpec: value references in exchange
+  // order, the connections between them). Each component's FMU file is read and sent with
+  // the setup (an unpacked folder goes as its path).
+  int add_node(const std::string& name, std::vector<master::MemberSpec> components,
+               std::vector<master::GroupLink> links = {});
   int size() const { return static_cast<int>(nodes_.size()); }
+  // A node named `name` for the group, with the round-trip timeout and log sink given.
+  std::unique_ptr<master::ComponentGroup> make_group(const std::string& name,
+                                                     master::GroupSpec spec,
+                                                     std::int64_t call_timeout_ns,
+                                                     master::FmuLogSink log) override;
   // FMU log messages from the nodes, as the components' own would be in process.
   void set_log_sink(master::FmuLogSink sink) { log_sink_ = std::move(sink); }
 
@@ -87,6 +72,13 @@ class Cluster {
   // (outputs after entering initialisation). Throws NodeLost naming a node that is missing,
   // SetupFailed for one that could not set up its components.
   void setup(double start_time, double stop_time, double timeout_s);
+  // The same in two halves, for the groups: the nodes set up once (on the first call, within
+  // the setup timeout), then each node's answer checked: SetupFailed for one that could not
+  // set up.
+  void set_up_once(double start_time, double stop_time);
+  void check_setup(int node) const;
+  // How long set_up_once() waits for the nodes (the run's --node-timeout); 20 s unless set.
+  void set_setup_timeout(double seconds) { setup_timeout_s_ = seconds; }
 
   // The node's command inputs (Real, then Integer and Boolean), to fill before send().
   std::vector<double>& real_inputs(int node);
@@ -94,6 +86,10 @@ class Cluster {
   // The node's component `component` acts in the next command (in the order of the calls),
   // stepping by step_ns with Op::step.
   void activate(int node, int component, std::int64_t step_ns = 0);
+  // The node's component `component` takes this value of variable vr (type: 0 Real, 1
+  // Integer, 2 Boolean) before the components of the next command act.
+  void set_value(int node, int component, fmi2ValueReference vr, int type, double real,
+                 int integer);
   // Writes the node's command for the components activated since the last one. `fresh`
   // (Gauss-Seidel): a component sees the outputs of those before it in the same command.
   void send(int node, Op op, std::int64_t step, std::int64_t time_ns, bool fresh = false);
@@ -101,6 +97,8 @@ class Cluster {
   // or did not answer within the round-trip timeout (hung: AUTOMATIC liveliness is asserted
   // by Cyclone's own threads, so a node stuck in doStep stays alive).
   void wait();
+  // The same for one node: until it answered (the others' answers are taken as they come).
+  void wait(int node);
   // The round-trip timeout of wait() (the scenario's step_timeout); 10 s unless set.
   void set_round_trip_timeout(std::int64_t ns) { round_trip_timeout_ns_ = ns; }
   std::int64_t round_trip_timeout() const { return round_trip_timeout_ns_; }
@@ -128,6 +126,10 @@ class Cluster {
   void write_setup(int node, double start_time, double stop_time);
   void throw_setup_failure(int node) const;
   void drain();
+  // Until `node` (-1: every node sent to) answered, or the round-trip timeout: then that
+  // node (or the first still pending) is lost.
+  void wait_for(int node);
+  void setup(double start_time, double stop_time, double timeout_s, bool check);
   void check_liveliness();
 
   std::uint64_t run_id_;
@@ -144,7 +146,8 @@ class Cluster {
   int lost_ = -1;
   std::int64_t round_trip_timeout_ns_ = default_round_trip_timeout_ns;
   std::uint64_t rejected_ = 0, round_trips_ = 0;
-  bool stopped_ = false;
+  double setup_timeout_s_ = 20.0;
+  bool stopped_ = false, set_up_ = false;
 };
 
 }  // namespace lifeline::dds

@@ -16,6 +16,7 @@
 
 #include "fmu.h"
 #include "lifeline.h"
+#include "local_group.h"
 #include "protocol.h"
 #include "raii.h"
 
@@ -23,20 +24,9 @@ namespace lifeline::dds {
 
 namespace {
 
-double seconds(std::int64_t ns) {
-  return static_cast<double>(ns) / 1e9;  // as the master computes it, so both agree bit for bit
-}
-
 std::vector<fmi2ValueReference> vrs(const dds_sequence_unsigned_long& s) {
   return {s._buffer, s._buffer + s._length};
 }
-
-// A setup that failed on one of the node's components (and one of its parameters).
-struct ComponentFailure : std::runtime_error {
-  ComponentFailure(const std::string& what, int component_, int parameter_ = -1)
-      : std::runtime_error(what), component(component_), parameter(parameter_) {}
-  int component, parameter;
-};
 
 // A folder of its own for the FMU archives a master sends; removed with the run.
 class ArchiveFolder {
@@ -66,13 +56,6 @@ class ArchiveFolder {
 
  private:
   std::filesystem::path dir_;
-};
-
-// One hosted component and where its values sit in the node's command and result vectors.
-struct Hosted {
-  std::unique_ptr<master::FmuInstance> instance;
-  std::vector<fmi2ValueReference> in_real, in_int, in_bool, out_real, out_int, out_bool;
-  std::size_t in_real_at = 0, in_int_at = 0, out_real_at = 0, out_int_at = 0;
 };
 
 class Node {
@@ -161,8 +144,8 @@ class Node {
   // Back to waiting for a master: the FMUs terminated and freed, their files removed.
   void release() {
     in_run_ = false;
-    hosted_.clear();
-    links_.clear();
+    set_up_ = false;
+    group_.reset();
     archives_.reset();
     stopped_ = false;
     master_seen_ = false;
@@ -264,83 +247,53 @@ class Node {
     result_.parameter = -1;
     archives_ = std::make_unique<ArchiveFolder>();
     try {
-      std::size_t in_r = 0, in_i = 0, out_r = 0, out_i = 0;
-      for (std::uint32_t i = 0; i < s.components._length; ++i) {
-        const auto& c = s.components._buffer[i];
-        const int index = static_cast<int>(i);
-        Hosted h;
-        std::shared_ptr<master::Fmu> fmu;
-        try {
-          fmu =
-              master::Fmu::load(c.fmu_archive._length > 0
-                                    ? archives_->write(c.fmu_name ? c.fmu_name : "", c.fmu_archive)
-                                    : std::filesystem::path(c.fmu_path ? c.fmu_path : ""));
-          h.instance = std::make_unique<master::FmuInstance>(
-              fmu, c.instance, [this](const master::FmuLogMessage& m) { log(m); });
-        } catch (const std::exception& e) {
-          throw ComponentFailure(e.what(), index);
-        }
-        for (std::uint32_t p = 0; p < c.parameters._length; ++p) {
-          const auto& par = c.parameters._buffer[p];
-          const master::ScalarVariable* v = fmu->description().find(par.name);
-          try {
-            if (!v) throw std::runtime_error(std::string("no variable '") + par.name + "'");
-            h.instance->set_from_text(*v, par.value);
-          } catch (const std::exception& e) {
-            throw ComponentFailure(e.what(), index, static_cast<int>(p));
-          }
-        }
-        try {
-          h.instance->setup_experiment(s.start_time, s.stop_time, std::nullopt);
-        } catch (const std::exception& e) {
-          throw ComponentFailure(e.what(), index);
-        }
-        h.in_real = vrs(c.in_real);
-        h.in_int = vrs(c.in_int);
-        h.in_bool = vrs(c.in_bool);
-        h.out_real = vrs(c.out_real);
-        h.out_int = vrs(c.out_int);
-        h.out_bool = vrs(c.out_bool);
-        h.in_real_at = in_r;
-        h.in_int_at = in_i;
-        h.out_real_at = out_r;
-        h.out_int_at = out_i;
-        in_r += h.in_real.size();
-        in_i += h.in_int.size() + h.in_bool.size();
-        out_r += h.out_real.size();
-        out_i += h.out_int.size() + h.out_bool.size();
-        hosted_.push_back(std::move(h));
-      }
-      in_reals_ = in_r;
-      in_integers_ = in_i;
-      out_reals_.assign(out_r, 0.0);
-      out_integers_.assign(out_i, 0);
-      for (std::uint32_t k = 0; k < s.links._length; ++k) {
-        const auto& l = s.links._buffer[k];
-        const std::size_t outs = l.integer ? out_i : out_r, ins = l.integer ? in_i : in_r;
-        const auto n = static_cast<std::int32_t>(hosted_.size());
-        if (l.from_output >= outs || l.to_input >= ins || l.from_component < 0 ||
-            l.from_component >= n || l.to_component < 0 || l.to_component >= n)
-          throw std::runtime_error("malformed setup: a local link out of range");
-        links_.push_back(l);
-      }
-      acted_.assign(hosted_.size(), false);
-      for (std::size_t j = 0; j < hosted_.size(); ++j) {
-        try {
-          hosted_[j].instance->enter_initialization_mode();
-          get_outputs(hosted_[j]);
-        } catch (const std::exception& e) {
-          throw ComponentFailure(e.what(), static_cast<int>(j));
-        }
-      }
-    } catch (const ComponentFailure& e) {
-      fail(e.what(), e.component);
+      group_ = std::make_unique<master::LocalGroup>(
+          group_spec(s), [this](const master::FmuLogMessage& m) { log(m); });
+      group_->set_up(s.start_time, s.stop_time);
+      set_up_ = true;
+    } catch (const master::MemberFailure& e) {
+      fail(e.what(), e.member);
       result_.parameter = e.parameter;
     } catch (const std::exception& e) {
       fail(e.what(), -1);
     }
     wait_for_master_reader();
     reply(0, -1);
+  }
+
+  // The group the setup describes, its FMUs loaded (from the archives the setup carries).
+  master::GroupSpec group_spec(const lifeline_dds_Setup& s) {
+    master::GroupSpec spec;
+    for (std::uint32_t i = 0; i < s.components._length; ++i) {
+      const auto& c = s.components._buffer[i];
+      master::MemberSpec m;
+      m.instance = c.instance ? c.instance : "";
+      try {
+        m.fmu_file = c.fmu_archive._length > 0
+                         ? archives_->write(c.fmu_name ? c.fmu_name : "", c.fmu_archive)
+                         : std::filesystem::path(c.fmu_path ? c.fmu_path : "");
+        m.fmu = master::Fmu::load(m.fmu_file);
+      } catch (const std::exception& e) {
+        throw master::MemberFailure(e.what(), static_cast<int>(i));
+      }
+      for (std::uint32_t p = 0; p < c.parameters._length; ++p) {
+        const auto& par = c.parameters._buffer[p];
+        m.parameters.emplace_back(par.name ? par.name : "", par.value ? par.value : "");
+      }
+      m.in_real = vrs(c.in_real);
+      m.in_int = vrs(c.in_int);
+      m.in_bool = vrs(c.in_bool);
+      m.out_real = vrs(c.out_real);
+      m.out_int = vrs(c.out_int);
+      m.out_bool = vrs(c.out_bool);
+      spec.members.push_back(std::move(m));
+    }
+    for (std::uint32_t k = 0; k < s.links._length; ++k) {
+      const auto& l = s.links._buffer[k];
+      spec.links.push_back(
+          {l.integer, l.from_output, l.to_input, l.from_component, l.to_component});
+    }
+    return spec;
   }
 
   // Volatile samples sent before both ends matched would be lost: our reply before we see
@@ -374,18 +327,7 @@ class Node {
     if (n > 0) dds_return_loan(command_reader_.get(), samples, n);
   }
 
-  // Gauss-Seidel inside one command: inputs fed by a component that already acted in it
-  // take that component's new outputs, as the master would have given them in process.
-  void apply_links(std::int32_t to, const lifeline_dds_StepCommand& c) {
-    for (const auto& l : links_) {
-      if (l.to_component != to || !acted_[static_cast<std::size_t>(l.from_component)]) continue;
-      if (l.integer)
-        const_cast<std::int32_t*>(c.integers._buffer)[l.to_input] = out_integers_[l.from_output];
-      else
-        const_cast<double*>(c.reals._buffer)[l.to_input] = out_reals_[l.from_output];
-    }
-  }
-
+  // One call of the group: the command's inputs and settings, its components in its order.
   void execute(const lifeline_dds_StepCommand& c) {
     const auto op = static_cast<Op>(c.op);
     if (op == Op::stop) {
@@ -393,72 +335,59 @@ class Node {
       return;
     }
     clear_result(c.seq, c.step);
-    int current = -1;
     busy_since_ns_ = dds_time();
     try {
-      if (op != Op::exchange && op != Op::exit_init && op != Op::step)
-        throw std::runtime_error("malformed command: unknown op " + std::to_string(c.op));
-      if (c.reals._length != in_reals_ || c.integers._length != in_integers_ ||
-          c.step_ns._length != c.active._length || c.active._length > hosted_.size())
-        throw std::runtime_error("malformed command: the value counts do not match the setup");
-      std::fill(acted_.begin(), acted_.end(), false);
-      for (std::uint32_t a = 0; a < c.active._length; ++a) {
-        const std::int32_t j = c.active._buffer[a];
-        if (j < 0 || j >= static_cast<std::int32_t>(hosted_.size()))
-          throw std::runtime_error("malformed command: no component " + std::to_string(j));
-        Hosted& h = hosted_[static_cast<std::size_t>(j)];
-        current = j;
-        if (op == Op::exit_init) {
-          h.instance->exit_initialization_mode();
-          continue;
-        }
-        if (c.fresh) apply_links(j, c);
-        set_inputs(h, c);
-        if (op == Op::step) {
-          const fmi2Status st =
-              h.instance->do_step(seconds(c.time_ns), seconds(c.step_ns._buffer[a]));
-          if (st == fmi2Discard && result_.component < 0) {
-            result_.component = current;
-            const auto terminated = h.instance->terminated_status();
-            const auto last = h.instance->last_successful_time();
-            result_.terminated = terminated.value_or(false);
-            result_.has_last_time = last.has_value();
-            result_.last_successful_time = last.value_or(0.0);
-          }
-          result_.status = std::max(result_.status, static_cast<std::int32_t>(st));
-          if (st == fmi2Discard) {
-            if (c.fresh) break;  // Gauss-Seidel stops at a discarded step, as in process
-            continue;
-          }
-        }
-        get_outputs(h);
-        acted_[static_cast<std::size_t>(j)] = true;
+      check_command(c);
+      master::LocalGroup& g = *group_;
+      std::copy_n(c.reals._buffer, c.reals._length, g.real_inputs().data());
+      std::copy_n(c.integers._buffer, c.integers._length, g.integer_inputs().data());
+      for (std::uint32_t i = 0; i < c.sets._length; ++i) {
+        const auto& v = c.sets._buffer[i];
+        if (v.type == 0)
+          g.set_real(v.component, v.vr, v.real);
+        else
+          g.set_integer(v.component, v.vr, v.integer, v.type == 2);
+      }
+      for (std::uint32_t a = 0; a < c.active._length; ++a)
+        g.add(c.active._buffer[a], c.step_ns._buffer[a]);
+      g.start(static_cast<master::Act>(op), c.step, c.time_ns, c.fresh);
+      const master::CallResult& r = g.finish();
+      if (r.failed) {
+        fail(r.message, r.failed_member);
+      } else {
+        result_.status = static_cast<std::int32_t>(r.status);
+        result_.component = r.discarded;
+        result_.terminated = r.terminated;
+        result_.has_last_time = r.last_successful_time.has_value();
+        result_.last_successful_time = r.last_successful_time.value_or(0.0);
       }
     } catch (const std::exception& e) {
-      fail(e.what(), current);
+      fail(e.what(), -1);
     }
     busy_since_ns_ = 0;
     reply(c.seq, c.step);
   }
 
-  void set_inputs(Hosted& h, const lifeline_dds_StepCommand& c) {
-    auto& f = *h.instance;
-    const int* ints = c.integers._buffer + h.in_int_at;
-    if (!h.in_real.empty())
-      f.set_real(h.in_real.data(), h.in_real.size(), c.reals._buffer + h.in_real_at);
-    if (!h.in_int.empty()) f.set_integer(h.in_int.data(), h.in_int.size(), ints);
-    if (!h.in_bool.empty())
-      f.set_boolean(h.in_bool.data(), h.in_bool.size(), ints + h.in_int.size());
-  }
-
-  void get_outputs(Hosted& h) {
-    auto& f = *h.instance;
-    int* ints = out_integers_.data() + h.out_int_at;
-    if (!h.out_real.empty())
-      f.get_real(h.out_real.data(), h.out_real.size(), out_reals_.data() + h.out_real_at);
-    if (!h.out_int.empty()) f.get_integer(h.out_int.data(), h.out_int.size(), ints);
-    if (!h.out_bool.empty())
-      f.get_boolean(h.out_bool.data(), h.out_bool.size(), ints + h.out_int.size());
+  // Throws for a command that does not fit the setup.
+  void check_command(const lifeline_dds_StepCommand& c) const {
+    const auto op = static_cast<Op>(c.op);
+    if (op != Op::exchange && op != Op::exit_init && op != Op::step)
+      throw std::runtime_error("malformed command: unknown op " + std::to_string(c.op));
+    if (!set_up_) throw std::runtime_error("malformed command: the node's setup failed");
+    const auto members = static_cast<std::int32_t>(group_->size());
+    if (c.reals._length != group_->real_inputs().size() ||
+        c.integers._length != group_->integer_inputs().size() ||
+        c.step_ns._length != c.active._length ||
+        c.active._length > static_cast<std::uint32_t>(members))
+      throw std::runtime_error("malformed command: the value counts do not match the setup");
+    for (std::uint32_t a = 0; a < c.active._length; ++a)
+      if (c.active._buffer[a] < 0 || c.active._buffer[a] >= members)
+        throw std::runtime_error("malformed command: no component " +
+                                 std::to_string(c.active._buffer[a]));
+    for (std::uint32_t i = 0; i < c.sets._length; ++i)
+      if (c.sets._buffer[i].component < 0 || c.sets._buffer[i].component >= members ||
+          c.sets._buffer[i].type < 0 || c.sets._buffer[i].type > 2)
+        throw std::runtime_error("malformed command: a setting out of range");
   }
 
   void clear_result(std::uint64_t seq, std::int64_t step) {
@@ -485,8 +414,8 @@ class Node {
     result_.node = const_cast<char*>(o_.name.c_str());
     result_.message = message_.data();
     result_.rejected = rejected_;
-    point(result_.reals, out_reals_);
-    point(result_.integers, out_integers_);
+    point(result_.reals, group_ ? group_->real_output_values() : no_reals_);
+    point(result_.integers, group_ ? group_->integer_output_values() : no_integers_);
     check(dds_write(result_writer_.get(), &result_), "dds_write");
   }
 
@@ -503,17 +432,14 @@ class Node {
   std::int32_t node_index_ = -1;
   std::uint32_t rejected_ = 0;
   dds_instance_handle_t master_writer_ = 0;  // the run's command writer, from its first command
-  bool stopped_ = false, in_run_ = false;
+  bool stopped_ = false, in_run_ = false, set_up_ = false;
   std::atomic<bool> master_seen_ = false, watchdog_stop_ = false;
   std::atomic<std::int64_t> busy_since_ns_ = 0;  // dds_time() of the FMI call under way, or 0
   std::thread watchdog_;
   std::unique_ptr<ArchiveFolder> archives_;
-  std::vector<Hosted> hosted_;
-  std::vector<lifeline_dds_LocalLink> links_;
-  std::vector<bool> acted_;
-  std::size_t in_reals_ = 0, in_integers_ = 0;
-  std::vector<double> out_reals_;
-  std::vector<int> out_integers_;
+  std::unique_ptr<master::LocalGroup> group_;  // the run's components
+  std::vector<double> no_reals_;               // the outputs of a setup that failed
+  std::vector<int> no_integers_;
   lifeline_dds_StepResult result_{};
   std::string message_;
 };

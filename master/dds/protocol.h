@@ -6,6 +6,9 @@
 //   exit_init   -> exit initialisation mode
 //   step        -> set inputs, do_step, get outputs
 //   stop        -> no reply: terminate, free and exit
+// A node hosts its components as a master::LocalGroup, and a command is one call of that
+// group (component_group.h): Op's numbers are master::Act's. Variables an observer set
+// between steps travel in the next command (`sets`).
 // Setup and commands go to the node's own partition, so a node never sees another's traffic;
 // results come back on one topic that the master demultiplexes by node index. FMU log
 // messages travel on a topic of their own, so they never delay a result.
@@ -14,9 +17,16 @@
 #include <cstdint>
 #include <string>
 
+#include "component_group.h"
+
 namespace lifeline::dds {
 
-enum class Op : std::int32_t { exchange = 1, exit_init = 2, step = 3, stop = 4 };
+enum class Op : std::int32_t {
+  exchange = static_cast<std::int32_t>(master::Act::exchange),
+  exit_init = static_cast<std::int32_t>(master::Act::exit_init),
+  step = static_cast<std::int32_t>(master::Act::step),
+  stop = 4,
+};
 
 // StepResult.status: an fmi2Status (0 OK .. 2 Discard), or this when a call threw.
 constexpr std::int32_t status_failed = 100;

@@ -38,6 +38,11 @@ lifeline_add_test(distributed_test SERIAL SOURCES distributed_test.cpp
 # crashes (tests/fmus/crash_at).
 add_dependencies(distributed_test hang_at_fmu crash_at_fmu)
 
+# Component groups: the in-process group and one on a node process answer alike.
+lifeline_add_test(component_group_test SERIAL SOURCES component_group_test.cpp
+                  LIBRARIES lifeline_dds lifeline_group
+                  DEPENDS lifeline ${LIFELINE_TEST_FMUS})
+
 # Placement: components on named nodes, shared nodes, nodes started by hand, and a run across
 # two network namespaces.
 lifeline_add_test(placement_test SERIAL SOURCES placement_test.cpp DEPENDS lifeline ${LIFELINE_TEST_FMUS})

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -370,9 +371,8 @@ TEST_F(Master, MacroStepsAllocateNothing) {
     sim.initialize();
     DrillScore score(s, p, sim);
     ResultWriter results(dir_ / "results.csv", sim.column_names());
-    const StepObserver observe = [&](std::int64_t t, std::int64_t h) { score.observe(t, h); };
     const long before = allocation_count();
-    const RunSummary summary = sim.run(results, {}, observe);
+    const RunSummary summary = sim.run(results, {}, {&score});
     EXPECT_FALSE(summary.failed) << summary.failure;
     return allocation_count() - before;
   };
@@ -402,7 +402,7 @@ pass:
   sim.initialize();
   DrillScore score(s, p, sim);
   ResultWriter results(dir_ / "results.csv", sim.column_names());
-  sim.run(results, {}, [&](std::int64_t t, std::int64_t h) { score.observe(t, h); });
+  sim.run(results, {}, {&score});
   const auto m = score.metrics();
   ASSERT_EQ(m.size(), 4u);
   EXPECT_NEAR(*m[0].value, std::log(10.0), 1e-3);
@@ -413,6 +413,129 @@ pass:
   EXPECT_TRUE(c[0].passed);
   EXPECT_FALSE(c[1].passed);
   EXPECT_FALSE(score.passed());
+}
+
+}  // namespace
+
+namespace {
+
+// Observers that act on the run: one stops it at a time, one sets variables at a time.
+class StopAt : public StepObserver {
+ public:
+  explicit StopAt(std::int64_t t_ns) : t_ns_(t_ns) {}
+  void after_step(const StepPoint& p, StepControl& control) override {
+    ++calls;
+    if (p.t_ns == t_ns_) control.stop("seen enough");
+  }
+  int calls = 0;
+
+ private:
+  std::int64_t t_ns_;
+};
+
+class SetAt : public StepObserver {
+ public:
+  SetAt(std::int64_t t_ns, std::function<void(StepControl&)> act)
+      : t_ns_(t_ns), act_(std::move(act)) {}
+  void after_step(const StepPoint& p, StepControl& control) override {
+    if (p.t_ns == t_ns_) act_(control);
+  }
+
+ private:
+  std::int64_t t_ns_;
+  std::function<void(StepControl&)> act_;
+};
+
+TEST_F(Master, AnObserversStopEndsTheRunAtThatStepWithTheRowsBefore) {
+  for (const std::string algorithm : {"jacobi", "gauss_seidel"}) {
+    SCOPED_TRACE(algorithm);
+    const auto full = run(with(kChain, "ALGO", algorithm));
+    ASSERT_EQ(full.size(), 11u);
+    Scenario s;
+    Plan p = plan(write("s.yaml", with(kChain, "ALGO", algorithm)), s);
+    CoSimulation sim(s, p, [](const FmuLogMessage&) {});
+    sim.initialize();
+    StopAt stop(500'000'000);
+    RunSummary summary;
+    {
+      ResultWriter results(dir_ / "results.csv", sim.column_names());
+      summary = sim.run(results, {}, {&stop});
+    }
+    EXPECT_TRUE(summary.stopped);
+    EXPECT_FALSE(summary.failed);
+    EXPECT_EQ(summary.steps_done, 5);
+    EXPECT_EQ(summary.steps_planned, 10);
+    EXPECT_EQ(summary.failure, "the run was stopped at t = 0.5 s (after 5 steps): seen enough");
+    EXPECT_EQ(stop.calls, 6);  // the initial point and five steps, none after the stop
+    const auto rows = read_csv(dir_ / "results.csv");
+    ASSERT_EQ(rows.size(), 6u);  // t = 0 ... 0.5, as the full run has them
+    for (size_t i = 0; i < rows.size(); ++i) EXPECT_EQ(rows[i], full[i]) << i;
+  }
+}
+
+TEST_F(Master, AnObserverSetsAnUnconnectedInputFromTheNextStepOn) {
+  const std::string text = R"(scenario: set
+time: {stop: 0.6, step: 0.1}
+components:
+  copy: {fmu: feedthrough}
+record: {variables: [copy.y_real, copy.y_integer, copy.y_boolean]}
+)";
+  Scenario s;
+  Plan p = plan(write("s.yaml", text), s);
+  CoSimulation sim(s, p, [](const FmuLogMessage&) {});
+  sim.initialize();
+  const auto& md = p.components[0].fmu->description();
+  const VariableRef u_real{0, md.find("u_real")}, u_integer{0, md.find("u_integer")},
+      u_boolean{0, md.find("u_boolean")}, y_real{0, md.find("y_real")};
+  SetAt set(300'000'000, [&](StepControl& c) {
+    c.set_real(u_real, 2.5);
+    c.set_integer(u_integer, -7);
+    c.set_integer(u_boolean, 1);
+    EXPECT_THROW(c.set_real(y_real, 1.0), std::invalid_argument);     // an output
+    EXPECT_THROW(c.set_integer(u_real, 1), std::invalid_argument);    // a Real
+    EXPECT_THROW(c.set_real(u_integer, 1.0), std::invalid_argument);  // an Integer
+  });
+  {
+    ResultWriter results(dir_ / "results.csv", sim.column_names());
+    const RunSummary summary = sim.run(results, {}, {&set});
+    EXPECT_FALSE(summary.failed) << summary.failure;
+  }
+  const auto rows = read_csv(dir_ / "results.csv");
+  ASSERT_EQ(rows.size(), 7u);
+  for (size_t n = 0; n < rows.size(); ++n) {
+    const bool set_yet = n >= 4;  // set after t = 0.3: the step to 0.4 is the first with it
+    EXPECT_EQ(rows[n][1], set_yet ? 2.5 : 0.0) << n;
+    EXPECT_EQ(rows[n][2], set_yet ? -7 : 0) << n;
+    EXPECT_EQ(rows[n][3], set_yet ? 1 : 0) << n;
+  }
+}
+
+TEST_F(Master, AConnectedInputOrAFixedParameterCannotBeSet) {
+  Scenario s;
+  Plan p = plan(write("s.yaml", with(kChain, "ALGO", "jacobi")), s);
+  CoSimulation sim(s, p, [](const FmuLogMessage&) {});
+  sim.initialize();
+  const VariableRef u_real{1, p.components[1].fmu->description().find("u_real")};
+  const VariableRef k{0, p.components[0].fmu->description().find("k")};
+  std::string connected, fixed;
+  SetAt set(0, [&](StepControl& c) {
+    try {
+      c.set_real(u_real, 1.0);
+    } catch (const std::invalid_argument& e) {
+      connected = e.what();
+    }
+    try {
+      c.set_real(k, 1.0);
+    } catch (const std::invalid_argument& e) {
+      fixed = e.what();
+    }
+  });
+  ResultWriter results(dir_ / "results.csv", sim.column_names());
+  sim.run(results, {}, {&set});
+  EXPECT_EQ(connected, "copy.u_real is fed by a connection, which sets it every step");
+  EXPECT_EQ(fixed,
+            "decay.k cannot be set (causality parameter, variability fixed): only an input or a "
+            "tunable parameter can");
 }
 
 }  // namespace

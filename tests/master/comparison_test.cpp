@@ -71,12 +71,8 @@ class Comparisons : public lifeline::testing::ScratchDirTest {
       ResultWriter results(dir_ / "results.csv", s->sim->column_names());
       ResultWriter divergence(dir_ / "divergence.csv", s->study->column_names());
       s->study->write_rows_to(&divergence);
-      DivergenceStudy& study = *s->study;
-      const StepObserver observe = [&study](std::int64_t t, std::int64_t h) {
-        study.observe(t, h);
-      };
       const long before = allocation_count();
-      s->summary = s->sim->run(results, {}, observe);
+      s->summary = s->sim->run(results, {}, {s->study.get()});
       if (allocations) *allocations = allocation_count() - before;
     }
     s->rows = read_csv(dir_ / "divergence.csv", &s->header);

@@ -282,9 +282,8 @@ TEST_F(Distributed, MacroStepsAllocateNothingOnTheMasterSide) {
     sim.initialize();
     m::DrillScore score(s, p, sim);
     m::ResultWriter results(dir_ / "results.csv", sim.column_names());
-    const m::StepObserver observe = [&](std::int64_t t, std::int64_t h) { score.observe(t, h); };
     const long before = lifeline::testing::allocation_count();
-    const m::RunSummary summary = sim.run(results, {}, observe);
+    const m::RunSummary summary = sim.run(results, {}, {&score});
     EXPECT_FALSE(summary.failed) << summary.failure;
     EXPECT_EQ(summary.steps_done, summary.steps_planned);
     return lifeline::testing::allocation_count() - before;
@@ -302,6 +301,20 @@ TEST(DistributedNode, GivesUpWithoutAMaster) {
       << r.output;
 }
 
+// The feedthrough test FMU as a node's one component, every input and output exchanged.
+lifeline::master::MemberSpec feedthrough() {
+  lifeline::master::MemberSpec ft;
+  ft.instance = "ft";
+  ft.fmu_file = fs::path(LIFELINE_FMU_DIR) / "feedthrough.fmu";
+  ft.in_real = {0};
+  ft.in_int = {1};
+  ft.in_bool = {2};
+  ft.out_real = {4};
+  ft.out_int = {5};
+  ft.out_bool = {6};
+  return ft;
+}
+
 // The test plays the master through dds::Cluster, and an intruder beside it with raw
 // writers in the same participant.
 TEST(DistributedProtocol, StaleDuplicateForeignAndOutOfOrderSamplesAreCountedNotUsed) {
@@ -311,16 +324,7 @@ TEST(DistributedProtocol, StaleDuplicateForeignAndOutOfOrderSamplesAreCountedNot
   dds::NodeProcesses nodes;
   nodes.spawn(std::string(LIFELINE_BIN_DIR) + "/lifeline", "n1", domain, tag);
   dds::Cluster cluster(run, domain, tag);
-  dds::NodeComponent ft;
-  ft.instance = "ft";
-  ft.fmu_file = fs::path(LIFELINE_FMU_DIR) / "feedthrough.fmu";
-  ft.in_real = {0};
-  ft.in_int = {1};
-  ft.in_bool = {2};
-  ft.out_real = {4};
-  ft.out_int = {5};
-  ft.out_bool = {6};
-  ASSERT_EQ(cluster.add_node("n1", {ft}), 0);
+  ASSERT_EQ(cluster.add_node("n1", {feedthrough()}), 0);
   cluster.setup(0.0, 1.0, 20.0);  // reply seq 0
   cluster.activate(0, 0);
   cluster.send(0, dds::Op::exit_init, -1, 0);  // seq 1
