@@ -148,6 +148,7 @@ void Cluster::write_setup(int i, double start_time, double stop_time) {
     point(cs.out_bool, c.out_bool);
   }
   lifeline_dds_Setup s{};
+  s.version = protocol_version;
   s.run_id = run_id_;
   s.node = n.name.data();
   s.node_index = i;
@@ -211,7 +212,13 @@ void Cluster::set_up_once(double start_time, double stop_time) {
 }
 
 void Cluster::check_setup(int i) const {
-  if (nodes_[i]->reply.status == status_failed) throw_setup_failure(i);
+  const NodeReply& r = nodes_[i]->reply;
+  if (r.version != protocol_version)
+    throw std::runtime_error(describe(i) + " speaks version " + std::to_string(r.version) +
+                             " of Lifeline's DDS protocol, this master version " +
+                             std::to_string(protocol_version) +
+                             ": run the same Lifeline on the master and its nodes");
+  if (r.status == status_failed) throw_setup_failure(i);
 }
 
 void Cluster::throw_setup_failure(int i) const {
@@ -327,6 +334,7 @@ void Cluster::drain() {
       --pending_;
       node->publication = info[k].publication_handle;
       NodeReply& out = node->reply;
+      out.version = r.version;
       out.status = r.status;
       out.component = r.component;
       out.parameter = r.parameter;

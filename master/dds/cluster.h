@@ -29,6 +29,7 @@ struct SetupFailed : std::runtime_error {
 
 // A node's last answer. reals/integers are sized at add_node (integers: Integer then Boolean).
 struct NodeReply {
+  std::uint32_t version = 0;  // the node's protocol_version
   std::int32_t status = 0, component = -1, parameter = -1;
   bool terminated = false, has_last_time = false;
   double last_successful_time = 0;
@@ -74,7 +75,7 @@ class Cluster : public master::GroupHost {
   void setup(double start_time, double stop_time, double timeout_s);
   // The same in two halves, for the groups: the nodes set up once (on the first call, within
   // the setup timeout), then each node's answer checked: SetupFailed for one that could not
-  // set up.
+  // set up, std::runtime_error naming both versions for a node of another protocol version.
   void set_up_once(double start_time, double stop_time);
   void check_setup(int node) const;
   // How long set_up_once() waits for the nodes (the run's --node-timeout); 20 s unless set.

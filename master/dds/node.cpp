@@ -247,6 +247,13 @@ class Node {
     result_.parameter = -1;
     archives_ = std::make_unique<ArchiveFolder>();
     try {
+      if (s.version != protocol_version) {
+        const std::string why = "the master speaks version " + std::to_string(s.version) +
+                                " of Lifeline's DDS protocol, this node version " +
+                                std::to_string(protocol_version);
+        say("refused a setup: " + why);
+        throw std::runtime_error(why);
+      }
       group_ = std::make_unique<master::LocalGroup>(
           group_spec(s), [this](const master::FmuLogMessage& m) { log(m); });
       group_->set_up(s.start_time, s.stop_time);
@@ -407,6 +414,7 @@ class Node {
   }
 
   void reply(std::uint64_t seq, std::int64_t step) {
+    result_.version = protocol_version;
     result_.run_id = run_id_;
     result_.node_index = node_index_;
     result_.seq = seq;

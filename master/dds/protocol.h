@@ -21,6 +21,12 @@
 
 namespace lifeline::dds {
 
+// The protocol's version, in Setup and StepResult: a node refuses a master of another
+// version, and a master a node of another one, naming both. Version 1: the first with a
+// version (and with `sets` in StepCommand). A change to the samples' meaning, or new members
+// (at the end of a struct: the types are appendable), makes the next version.
+constexpr std::uint32_t protocol_version = 1;
+
 enum class Op : std::int32_t {
   exchange = static_cast<std::int32_t>(master::Act::exchange),
   exit_init = static_cast<std::int32_t>(master::Act::exit_init),

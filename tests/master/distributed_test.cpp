@@ -401,6 +401,120 @@ TEST(DistributedProtocol, StaleDuplicateForeignAndOutOfOrderSamplesAreCountedNot
   EXPECT_EQ(cluster.reply(0).rejected, 4u);
 }
 
+// The first sample `reader` takes within 10 s (false: none came), copied: its numbers only,
+// its strings and sequences pointed into the loan returned.
+template <class Sample>
+bool take_one(const dds::Reader& reader, Sample& out) {
+  const dds_time_t deadline = dds_time() + DDS_SECS(10);
+  while (dds_time() < deadline) {
+    void* samples[1] = {nullptr};
+    dds_sample_info_t info[1];
+    const int n = dds_take(reader.get(), samples, info, 1, 1);
+    if (n > 0) {
+      const bool valid = info[0].valid_data;
+      if (valid) out = *static_cast<const Sample*>(samples[0]);
+      dds_return_loan(reader.get(), samples, n);
+      if (valid) return true;
+    }
+    dds_sleepfor(DDS_MSECS(5));
+  }
+  return false;
+}
+
+// A node refuses a setup of another protocol version, and says which two versions met. The
+// test plays a master of the next version with raw readers and writers.
+TEST(DistributedProtocol, ANodeRefusesAMasterOfAnotherVersionNamingBoth) {
+  const std::uint64_t run = dds::new_run_id();
+  const int domain = dds::Participant::domain_for(run);
+  const std::string tag = dds::run_tag(run);
+  dds::NodeProcesses nodes;
+  nodes.spawn(std::string(LIFELINE_BIN_DIR) + "/lifeline", "n1", domain, tag);
+  const dds::Participant participant(domain, tag);
+  const dds::Qos qos(dds::history_depth);
+  const auto setup_topic =
+      dds::make_topic(participant, &lifeline_dds_Setup_desc, dds::setup_topic, qos);
+  const auto command_topic =
+      dds::make_topic(participant, &lifeline_dds_StepCommand_desc, dds::command_topic, qos);
+  const auto result_topic =
+      dds::make_topic(participant, &lifeline_dds_StepResult_desc, dds::result_topic, qos);
+  const auto setups = dds::make_writer(participant, setup_topic, qos, dds::node_partition("n1"));
+  const auto commands =
+      dds::make_writer(participant, command_topic, qos, dds::node_partition("n1"));
+  const auto results = dds::make_reader(participant, result_topic, qos, "");
+  const dds_time_t deadline = dds_time() + DDS_SECS(20);
+  while ((dds::matched_readers(setups) == 0 || dds::matched_readers(commands) == 0 ||
+          dds::matched_writers(results) == 0) &&
+         dds_time() < deadline)
+    dds_sleepfor(DDS_MSECS(1));
+  lifeline_dds_Setup s{};
+  s.version = dds::protocol_version + 1;
+  s.run_id = run;
+  s.node = const_cast<char*>("n1");
+  s.stop_time = 1.0;
+  ASSERT_EQ(dds_write(setups.get(), &s), 0);
+  void* samples[1] = {nullptr};
+  dds_sample_info_t info[1];
+  int n = 0;
+  while (n <= 0 && dds_time() < deadline + DDS_SECS(10)) {
+    n = dds_take(results.get(), samples, info, 1, 1);
+    if (n <= 0) dds_sleepfor(DDS_MSECS(5));
+  }
+  ASSERT_EQ(n, 1) << "no answer from the node";
+  const auto& r = *static_cast<const lifeline_dds_StepResult*>(samples[0]);
+  EXPECT_EQ(r.version, dds::protocol_version);
+  EXPECT_EQ(r.status, dds::status_failed);
+  EXPECT_EQ(r.run_id, run);
+  EXPECT_EQ(std::string(r.message ? r.message : ""),
+            "the master speaks version " + std::to_string(dds::protocol_version + 1) +
+                " of Lifeline's DDS protocol, this node version " +
+                std::to_string(dds::protocol_version));
+  dds_return_loan(results.get(), samples, n);
+}
+
+// A master refuses a node of another protocol version at setup, naming the node and both
+// versions. The test plays a node of the next version beside the master, in its participant.
+TEST(DistributedProtocol, AMasterRefusesANodeOfAnotherVersionNamingBoth) {
+  const std::uint64_t run = dds::new_run_id();
+  const int domain = dds::Participant::domain_for(run);
+  dds::Cluster cluster(run, domain, dds::run_tag(run));
+  ASSERT_EQ(cluster.add_node("next", {feedthrough()}), 0);
+  const dds::Participant& p = cluster.participant();
+  const dds::Qos qos(dds::history_depth);
+  const auto setup_topic = dds::make_topic(p, &lifeline_dds_Setup_desc, dds::setup_topic, qos);
+  const auto command_topic =
+      dds::make_topic(p, &lifeline_dds_StepCommand_desc, dds::command_topic, qos);
+  const auto result_topic =
+      dds::make_topic(p, &lifeline_dds_StepResult_desc, dds::result_topic, qos);
+  const auto setups = dds::make_reader(p, setup_topic, qos, dds::node_partition("next"));
+  const auto commands = dds::make_reader(p, command_topic, qos, dds::node_partition("next"));
+  const auto results = dds::make_writer(p, result_topic, qos, "");
+  std::thread node([&] {
+    lifeline_dds_Setup s{};
+    if (!take_one(setups, s)) return;
+    lifeline_dds_StepResult r{};
+    r.version = dds::protocol_version + 1;
+    r.run_id = s.run_id;
+    r.node_index = 0;
+    r.seq = 0;
+    r.status = dds::status_failed;
+    r.node = const_cast<char*>("next");
+    r.message = const_cast<char*>("the master speaks an older version");
+    dds_write(results.get(), &r);
+  });
+  std::string error;
+  try {
+    cluster.setup(0.0, 1.0, 20.0);
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  node.join();
+  EXPECT_EQ(error, "node 'next' (component: ft) speaks version " +
+                       std::to_string(dds::protocol_version + 1) +
+                       " of Lifeline's DDS protocol, this master version " +
+                       std::to_string(dds::protocol_version) +
+                       ": run the same Lifeline on the master and its nodes");
+}
+
 // Two distributed drills started at the same time on this machine: both succeed and both
 // give results.csv byte-identical to the in-process run, and neither sees a sample of the
 // other (nothing is rejected). Their domains are random (1 in 200 the same); the second test
