@@ -2,6 +2,7 @@
 //   BM_BodyModelStep/<integrator>  the body model called directly (10 ms, 1 ms sub-steps)
 //   BM_BodyThroughFmi              the same step through the FMU: SetReal, DoStep, GetReal
 //   BM_DrillMacroStep              the default drill, three FMUs, Gauss-Seidel, per step
+//   BM_DrillRun                    the whole `lifeline run` of it (run_scenario), per run
 // Run: build/release/bin/macro_step_bench --benchmark_repetitions=5
 //      --benchmark_report_aggregates_only=true
 // and compare medians within one run: the ratio BodyThroughFmi / BodyModelStep is the FMI
@@ -14,6 +15,7 @@
 #include "body_dynamics.h"
 #include "co_simulation.h"
 #include "fmu.h"
+#include "run.h"
 #include "scenario.h"
 #include "wiring.h"
 
@@ -83,5 +85,21 @@ static void BM_DrillMacroStep(benchmark::State& state) {
   std::filesystem::remove_all(tmp);
 }
 BENCHMARK(BM_DrillMacroStep)->Unit(benchmark::kMillisecond);
+
+static void BM_DrillRun(benchmark::State& state) {
+  setenv("LIFELINE_FMU_DIR", LIFELINE_FMU_DIR, 1);
+  const auto tmp = std::filesystem::temp_directory_path() / "lifeline-bench-run";
+  RunRequest request;
+  request.scenario_file =
+      std::filesystem::path(LIFELINE_SOURCE_DIR) / "scenarios/tumble_arrest.yaml";
+  request.output_dir = tmp;
+  request.log_level = "warn";
+  for (auto _ : state) {
+    const RunResult r = run_scenario(request);
+    if (r.exit_code != 0) state.SkipWithError("the drill did not pass");
+  }
+  std::filesystem::remove_all(tmp);
+}
+BENCHMARK(BM_DrillRun)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -20,11 +20,11 @@ target_include_directories(lifeline_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lifeline_scenario PRIVATE yaml-cpp devices_model lifeline_warnings)
 
 # The master algorithm: wiring, the step loop and its observers, drill scoring, verification
-# studies.
+# studies, and the whole run of a scenario (run.h) that the CLI, tests and benchmarks call.
 add_library(lifeline_master STATIC wiring.cpp co_simulation.cpp run_observers.cpp
-                                   drill_report.cpp comparison.cpp)
+                                   drill_report.cpp comparison.cpp run.cpp)
 target_include_directories(lifeline_master PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lifeline_master PUBLIC lifeline_fmu_import lifeline_group lifeline_scenario
-                      PRIVATE lifeline_dds lifeline_warnings)
+                      spdlog::spdlog PRIVATE lifeline_dds lifeline_warnings)
 
 add_subdirectory(cli)

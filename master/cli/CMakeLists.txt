@@ -1,5 +1,4 @@
-add_executable(lifeline main.cpp run.cpp check.cpp run_setup.cpp describe.cpp simulate.cpp node.cpp
-                        stream.cpp)
+add_executable(lifeline main.cpp run.cpp check.cpp describe.cpp simulate.cpp node.cpp stream.cpp)
 target_link_libraries(lifeline PRIVATE lifeline_master lifeline_dds lifeline_fmu_import CLI11::CLI11
                       devices_model spdlog::spdlog fmt::fmt lifeline_warnings)
 # The project's FMUs are part of what `lifeline run` needs.

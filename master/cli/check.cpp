@@ -7,7 +7,7 @@
 #include "co_simulation.h"
 #include "commands.h"
 #include "comparison.h"
-#include "run_setup.h"
+#include "run.h"
 #include "scenario.h"
 #include "wiring.h"
 
@@ -27,10 +27,10 @@ void add_check_command(CLI::App& app, int& exit_code) {
     try {
       const master::Scenario scenario = master::load_scenario(*file);
       std::filesystem::create_directories(tmp);
-      master::Plan plan = prepare_plan(scenario, tmp / "drill.script");
+      master::Plan plan = master::prepare_plan(scenario, tmp / "drill.script");
       const auto comparisons = master::plan_comparisons(scenario, plan);
       auto log = spdlog::default_logger();
-      master::CoSimulation sim(scenario, plan, fmu_log_sink(log));
+      master::CoSimulation sim(scenario, plan, master::fmu_log_sink(log));
       sim.initialize();
       std::string order;
       for (int c : plan.order) order += (order.empty() ? "" : ", ") + plan.components[c].name;

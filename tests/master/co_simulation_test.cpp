@@ -18,6 +18,8 @@
 #include "allocation_counter.h"
 #include "co_simulation.h"
 #include "drill_report.h"
+#include "processes.h"
+#include "run.h"
 #include "scenario.h"
 #include "scratch_dir.h"
 #include "test_files.h"
@@ -27,7 +29,9 @@ namespace fs = std::filesystem;
 using namespace lifeline::master;
 
 using lifeline::testing::allocation_count;
+using lifeline::testing::lines;
 using lifeline::testing::read_csv;
+using lifeline::testing::slurp;
 
 namespace {
 
@@ -536,6 +540,31 @@ TEST_F(Master, AConnectedInputOrAFixedParameterCannotBeSet) {
   EXPECT_EQ(fixed,
             "decay.k cannot be set (causality parameter, variability fixed): only an input or a "
             "tunable parameter can");
+}
+
+// The run as `lifeline run` makes it, from the library: an observer's stop keeps the rows
+// before it, and the report and exit code are those of a run that did not fail.
+TEST_F(Master, RunScenarioTakesObserversAndWritesTheRunFolder) {
+  setenv("LIFELINE_FMU_DIR", LIFELINE_FMU_DIR, 1);
+  StopAt stop(2'000'000'000);
+  RunRequest request;
+  request.scenario_file = LIFELINE_SOURCE_DIR "/scenarios/tumble_arrest.yaml";
+  request.output_dir = dir_ / "run";
+  request.log_level = "warn";
+  request.observers = {&stop};
+  const RunResult r = run_scenario(request);
+  EXPECT_EQ(r.exit_code, 1);  // stopped at 2 s, the drill cannot pass its criteria
+  EXPECT_TRUE(r.summary.stopped);
+  EXPECT_EQ(r.summary.steps_done, 200);
+  EXPECT_EQ(lines(dir_ / "run" / "results.csv"), 202u);  // header, t = 0 and 200 steps
+  EXPECT_EQ(slurp(dir_ / "run" / "report.txt"), r.report);
+  EXPECT_EQ(r.report.rfind("Drill tumble_arrest: FAIL\n", 0), 0u) << r.report;
+  EXPECT_TRUE(fs::exists(dir_ / "run" / "run.log"));
+
+  request.scenario_file = dir_ / "missing.yaml";
+  const RunResult missing = run_scenario(request);
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.error.find("missing.yaml"), std::string::npos) << missing.error;
 }
 
 }  // namespace
