@@ -3,8 +3,8 @@
 // discards); a killed node is named within 1 s and the completed steps are kept; nodes leave
 // when the master dies; the master's macro-step allocates nothing; and a node and the master
 // both count and ignore stale, duplicate, foreign and out-of-order samples; a node hung in
-// doStep is given up after the scenario's step_timeout; and two runs at once, even on one
-// DDS domain, stay apart.
+// doStep is given up after the scenario's step_timeout; two runs at once, even on one DDS
+// domain, stay apart; and a node or a master of another protocol version is refused.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
