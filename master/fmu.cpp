@@ -32,20 +32,7 @@ std::string shortest(double d) {
 }
 
 std::string status_name(fmi2Status s) {
-  switch (s) {
-    case fmi2OK:
-      return "fmi2OK";
-    case fmi2Warning:
-      return "fmi2Warning";
-    case fmi2Discard:
-      return "fmi2Discard";
-    case fmi2Error:
-      return "fmi2Error";
-    case fmi2Fatal:
-      return "fmi2Fatal";
-    case fmi2Pending:
-      return "fmi2Pending";
-  }
+  if (const std::string_view name = fmi::status_name(s); !name.empty()) return std::string(name);
   return "an invalid status (" + std::to_string(static_cast<int>(s)) + ")";
 }
 

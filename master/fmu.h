@@ -14,18 +14,17 @@
 #include <vector>
 
 #include "fmi2.h"
+#include "fmi2_names.h"
 
 namespace lifeline::master {
 
-enum class VarType { real, integer, boolean, string, enumeration };
-enum class Causality { parameter, calculated_parameter, input, output, local, independent };
-enum class Variability { constant, fixed, tunable, discrete, continuous };
-enum class Initial { none, exact, approx, calculated };
-
-std::string_view to_string(VarType t);
-std::string_view to_string(Causality c);
-std::string_view to_string(Variability v);
-std::string_view to_string(Initial i);  // "" for Initial::none
+// The standard's attribute values, shared with the exporter (fmi/fmi2_names.h); to_string
+// gives the XML spelling ("" for Initial::none).
+using VarType = fmi::Type;
+using fmi::Causality;
+using fmi::Initial;
+using fmi::to_string;
+using fmi::Variability;
 
 struct ScalarVariable {
   std::string name;

@@ -14,70 +14,6 @@
 
 namespace lifeline::master {
 
-std::string_view to_string(VarType t) {
-  switch (t) {
-    case VarType::real:
-      return "Real";
-    case VarType::integer:
-      return "Integer";
-    case VarType::boolean:
-      return "Boolean";
-    case VarType::string:
-      return "String";
-    case VarType::enumeration:
-      return "Enumeration";
-  }
-  return "?";
-}
-
-std::string_view to_string(Causality c) {
-  switch (c) {
-    case Causality::parameter:
-      return "parameter";
-    case Causality::calculated_parameter:
-      return "calculatedParameter";
-    case Causality::input:
-      return "input";
-    case Causality::output:
-      return "output";
-    case Causality::local:
-      return "local";
-    case Causality::independent:
-      return "independent";
-  }
-  return "?";
-}
-
-std::string_view to_string(Variability v) {
-  switch (v) {
-    case Variability::constant:
-      return "constant";
-    case Variability::fixed:
-      return "fixed";
-    case Variability::tunable:
-      return "tunable";
-    case Variability::discrete:
-      return "discrete";
-    case Variability::continuous:
-      return "continuous";
-  }
-  return "?";
-}
-
-std::string_view to_string(Initial i) {
-  switch (i) {
-    case Initial::none:
-      return "";
-    case Initial::exact:
-      return "exact";
-    case Initial::approx:
-      return "approx";
-    case Initial::calculated:
-      return "calculated";
-  }
-  return "?";
-}
-
 const ScalarVariable* ModelDescription::find(std::string_view name) const {
   for (const auto& v : variables)
     if (v.name == name) return &v;
@@ -187,14 +123,8 @@ bool is_c_identifier(std::string_view s) {
 Causality parse_causality(const Reader& r, const pugi::xml_node& n, const std::string& what) {
   auto a = n.attribute("causality");
   if (!a) return Causality::local;
-  std::string_view v = a.value();
-  if (v == "parameter") return Causality::parameter;
-  if (v == "calculatedParameter") return Causality::calculated_parameter;
-  if (v == "input") return Causality::input;
-  if (v == "output") return Causality::output;
-  if (v == "local") return Causality::local;
-  if (v == "independent") return Causality::independent;
-  r.fail(n, what + ": unknown causality \"" + std::string(v) +
+  if (auto c = fmi::parse<Causality>(a.value())) return *c;
+  r.fail(n, what + ": unknown causality \"" + a.value() +
                 "\" (parameter, calculatedParameter, input, output, local or independent)");
 }
 
@@ -202,13 +132,8 @@ std::optional<Variability> parse_variability(const Reader& r, const pugi::xml_no
                                              const std::string& what) {
   auto a = n.attribute("variability");
   if (!a) return std::nullopt;
-  std::string_view v = a.value();
-  if (v == "constant") return Variability::constant;
-  if (v == "fixed") return Variability::fixed;
-  if (v == "tunable") return Variability::tunable;
-  if (v == "discrete") return Variability::discrete;
-  if (v == "continuous") return Variability::continuous;
-  r.fail(n, what + ": unknown variability \"" + std::string(v) +
+  if (auto v = fmi::parse<Variability>(a.value())) return v;
+  r.fail(n, what + ": unknown variability \"" + a.value() +
                 "\" (constant, fixed, tunable, discrete or continuous)");
 }
 
@@ -216,28 +141,8 @@ std::optional<Initial> parse_initial(const Reader& r, const pugi::xml_node& n,
                                      const std::string& what) {
   auto a = n.attribute("initial");
   if (!a) return std::nullopt;
-  std::string_view v = a.value();
-  if (v == "exact") return Initial::exact;
-  if (v == "approx") return Initial::approx;
-  if (v == "calculated") return Initial::calculated;
-  r.fail(n, what + ": unknown initial \"" + std::string(v) + "\" (exact, approx or calculated)");
-}
-
-// FMI 2.0 section 2.2.7, the table of default `initial` per causality and variability.
-Initial default_initial(Causality c, Variability v) {
-  switch (c) {
-    case Causality::parameter:
-      return Initial::exact;
-    case Causality::calculated_parameter:
-      return Initial::calculated;
-    case Causality::input:
-    case Causality::independent:
-      return Initial::none;
-    case Causality::output:
-    case Causality::local:
-      return v == Variability::constant ? Initial::exact : Initial::calculated;
-  }
-  return Initial::none;
+  if (auto i = fmi::parse<Initial>(a.value())) return i;
+  r.fail(n, what + ": unknown initial \"" + a.value() + "\" (exact, approx or calculated)");
 }
 
 std::vector<int> parse_indices(const Reader& r, const pugi::xml_node& n, const char* attribute,
@@ -346,19 +251,9 @@ ModelDescription parse_model_description_text(std::string_view xml,
 
     pugi::xml_node type;
     for (auto c : n.children()) {
-      std::string_view t = c.name();
-      if (t == "Real")
-        v.type = VarType::real;
-      else if (t == "Integer")
-        v.type = VarType::integer;
-      else if (t == "Boolean")
-        v.type = VarType::boolean;
-      else if (t == "String")
-        v.type = VarType::string;
-      else if (t == "Enumeration")
-        v.type = VarType::enumeration;
-      else
-        continue;
+      const auto t = fmi::parse<VarType>(c.name());
+      if (!t) continue;
+      v.type = *t;
       type = c;
       break;
     }
@@ -370,7 +265,8 @@ ModelDescription parse_model_description_text(std::string_view xml,
     auto variability = parse_variability(r, n, what);
     v.variability = variability.value_or(v.type == VarType::real ? Variability::continuous
                                                                  : Variability::discrete);
-    v.initial = parse_initial(r, n, what).value_or(default_initial(v.causality, v.variability));
+    v.initial =
+        parse_initial(r, n, what).value_or(fmi::default_initial(v.causality, v.variability));
     if (auto s = type.attribute("start")) v.start = s.value();
     if (v.type == VarType::real) {
       if (auto u = type.attribute("unit")) {

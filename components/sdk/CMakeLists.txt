@@ -1,9 +1,6 @@
-# The FMI 2.0 declarations, usable by exporters and importers alike.
-add_library(lifeline_fmi2 INTERFACE)
-target_include_directories(lifeline_fmi2 INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
-
 # The SDK: declaration table, instance and state machine, state serialisation, XML writer.
 add_library(lifeline_sdk STATIC ports.cpp instance.cpp model_description.cpp)
+target_include_directories(lifeline_sdk PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lifeline_sdk PUBLIC lifeline_fmi2 PRIVATE lifeline_warnings)
 
 # The exported fmi2* functions: linked into each FMU library only.

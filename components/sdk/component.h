@@ -25,11 +25,15 @@
 #include <variant>
 #include <vector>
 
+#include "fmi2_names.h"
+
 namespace lifeline::sdk {
 
-enum class Causality { parameter, calculated_parameter, input, output, local };
-enum class Variability { constant, fixed, tunable, discrete, continuous };
-enum class Type { real, integer, boolean, string };
+// The standard's names, shared with the importer (fmi/fmi2_names.h). A component declares no
+// independent variable and no Enumeration.
+using fmi::Causality;
+using fmi::Type;
+using fmi::Variability;
 
 // Which inputs an output depends on directly, within the same communication point
 // (ModelStructure/Outputs dependencies; drives Gauss-Seidel ordering and loop detection).
@@ -39,9 +43,7 @@ enum class Feedthrough {
 };
 
 // The modelDescription.xml spelling: "parameter", "tunable", "Real", ...
-const char* to_string(Causality c);
-const char* to_string(Variability v);
-const char* to_string(Type t);
+using fmi::to_string;
 
 using Value = std::variant<double, int, bool, std::string>;
 using Binding = std::variant<double*, int*, bool*, std::string*>;

@@ -34,9 +34,6 @@ constexpr unsigned kLoggingStates =
 constexpr unsigned kResetStates =
     kInstantiated | kInit | kStepComplete | kStepFailed | kTerminated | kError;
 
-const char* const kLogCategories[] = {"logStatusWarning", "logStatusDiscard", "logStatusError",
-                                      "logStatusFatal", "logAll"};
-
 constexpr char kMagic[8] = {'L', 'I', 'F', 'E', 'S', 'T', '0', '1'};
 
 void put_bytes(std::vector<fmi2Byte>& out, const void* p, size_t n) {
@@ -220,8 +217,8 @@ fmi2Status Instance::set_debug_logging(fmi2Boolean on, size_t n, const fmi2Strin
   if (!allowed("fmi2SetDebugLogging", kLoggingStates)) return fmi2Error;
   for (size_t i = 0; i < n; ++i) {
     bool known = false;
-    for (const char* c : kLogCategories)
-      if (categories[i] && std::strcmp(categories[i], c) == 0) known = true;
+    for (const std::string_view c : fmi::kLogCategories)
+      if (categories[i] && categories[i] == c) known = true;
     if (!known) {
       log(fmi2Error, "logStatusError", "fmi2SetDebugLogging: unknown log category '%s'",
           categories[i] ? categories[i] : "(null)");
@@ -307,8 +304,9 @@ const Variable* Instance::lookup(const char* call, fmi2ValueReference vr, Type t
   }
   const Variable& v = vars[vr];
   if (v.type != type) {
-    log(fmi2Error, "logStatusError", "%s: value reference %u is '%s', a %s variable", call, vr,
-        v.name.c_str(), to_string(v.type));
+    const std::string_view type_name = to_string(v.type);
+    log(fmi2Error, "logStatusError", "%s: value reference %u is '%s', a %.*s variable", call, vr,
+        v.name.c_str(), static_cast<int>(type_name.size()), type_name.data());
     return nullptr;
   }
   return &v;
@@ -336,9 +334,10 @@ const Variable* Instance::settable(const char* call, fmi2ValueReference vr, Type
       break;
   }
   if (!ok || v->variability == Variability::constant) {
-    log(fmi2Error, "logStatusError", "%s: '%s' is %s %s variable and cannot be set", call,
+    const std::string_view causality = to_string(v->causality);
+    log(fmi2Error, "logStatusError", "%s: '%s' is %s %.*s variable and cannot be set", call,
         v->name.c_str(), v->variability == Variability::constant ? "a constant" : "an",
-        to_string(v->causality));
+        static_cast<int>(causality.size()), causality.data());
     return nullptr;
   }
   return v;

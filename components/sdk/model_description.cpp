@@ -79,7 +79,7 @@ std::string start_text(const Value& v) {
 std::string guid_of(const Identity& id, const std::vector<Variable>& vars) {
   // Two FNV-1a hashes with different offsets over everything an importer relies on.
   std::uint64_t a = 1469598103934665603ull, b = 0x84222325cbf29ce4ull;
-  auto feed = [&](const std::string& s) {
+  auto feed = [&](std::string_view s) {
     for (unsigned char c : s) {
       a = (a ^ c) * 1099511628211ull;
       b = (b ^ c) * 0x100000001b3ull + 0x9e3779b97f4a7c15ull;
@@ -143,13 +143,10 @@ std::string model_description_xml(Component& c) {
     x << "  </UnitDefinitions>\n";
   }
 
-  x << "  <LogCategories>\n"
-       "    <Category name=\"logStatusWarning\"/>\n"
-       "    <Category name=\"logStatusDiscard\"/>\n"
-       "    <Category name=\"logStatusError\"/>\n"
-       "    <Category name=\"logStatusFatal\"/>\n"
-       "    <Category name=\"logAll\"/>\n"
-       "  </LogCategories>\n";
+  x << "  <LogCategories>\n";
+  for (const std::string_view category : fmi::kLogCategories)
+    x << "    <Category name=\"" << category << "\"/>\n";
+  x << "  </LogCategories>\n";
   const DefaultExperiment& de = id.default_experiment;
   x << "  <DefaultExperiment startTime=\"" << real_text(de.start_time) << "\" stopTime=\""
     << real_text(de.stop_time) << "\" tolerance=\"" << real_text(de.tolerance) << "\" stepSize=\""
@@ -165,9 +162,9 @@ std::string model_description_xml(Component& c) {
     // Parameters are initial="exact" with a start; inputs have a start and no initial;
     // outputs and locals are calculated from the state, so they carry no start.
     const bool has_start = v.causality == Causality::parameter || v.causality == Causality::input;
-    if (v.causality == Causality::parameter) x << " initial=\"exact\"";
-    if (v.causality == Causality::output || v.causality == Causality::local)
-      x << " initial=\"calculated\"";
+    if (const fmi::Initial initial = fmi::default_initial(v.causality, v.variability);
+        initial != fmi::Initial::none)
+      x << " initial=\"" << to_string(initial) << "\"";
     if (!v.description.empty()) x << " description=\"" << escape(v.description) << "\"";
     x << ">\n      <" << to_string(v.type);
     if (v.type == Type::real && !v.unit.empty()) x << " unit=\"" << escape(v.unit) << "\"";

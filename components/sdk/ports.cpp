@@ -4,52 +4,6 @@
 
 namespace lifeline::sdk {
 
-const char* to_string(Causality c) {
-  switch (c) {
-    case Causality::parameter:
-      return "parameter";
-    case Causality::calculated_parameter:
-      return "calculatedParameter";
-    case Causality::input:
-      return "input";
-    case Causality::output:
-      return "output";
-    case Causality::local:
-      return "local";
-  }
-  return "local";
-}
-
-const char* to_string(Variability v) {
-  switch (v) {
-    case Variability::constant:
-      return "constant";
-    case Variability::fixed:
-      return "fixed";
-    case Variability::tunable:
-      return "tunable";
-    case Variability::discrete:
-      return "discrete";
-    case Variability::continuous:
-      return "continuous";
-  }
-  return "continuous";
-}
-
-const char* to_string(Type t) {
-  switch (t) {
-    case Type::real:
-      return "Real";
-    case Type::integer:
-      return "Integer";
-    case Type::boolean:
-      return "Boolean";
-    case Type::string:
-      return "String";
-  }
-  return "Real";
-}
-
 // One place that builds a table row; the type follows from where the value lives.
 void Ports::add(std::string name, Causality c, Variability var, std::string unit,
                 std::string description, Value start, Binding value, Feedthrough f) {
