@@ -1,0 +1,1 @@
+add_library(device_model INTERFACE)

@@ -1,0 +1,7 @@
+add_library(master_lib INTERFACE)
+target_link_libraries(master_lib INTERFACE layers::packet packet_static sdk_headers)
+add_library(master_app INTERFACE)
+target_link_libraries(master_app INTERFACE master_lib)
+if(CASE STREQUAL "direct" OR CASE STREQUAL "allow")
+  target_link_libraries(master_app INTERFACE device_model)
+endif()

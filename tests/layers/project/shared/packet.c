@@ -1,0 +1,3 @@
+int packet_size(void) {
+  return 404;
+}
