@@ -56,6 +56,7 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
 include(LifelineFmu)
 
 add_subdirectory(fmi)
+add_subdirectory(tracker)
 add_subdirectory(components)
 add_subdirectory(master)
 
@@ -71,3 +72,9 @@ if(LIFELINE_BUILD_BENCH)
     add_subdirectory(bench)
   endif()
 endif()
+
+# The master imports FMUs it has never seen: it builds on fmi/ and tracker/, on nothing in
+# components/ (cmake/LifelineLayers.cmake). hand_dynamics_model is tracker's source of the
+# glove's range until world/ holds the hands' description.
+include(LifelineLayers)
+lifeline_forbid_links(FROM master FORBIDDEN components ALLOW hand_dynamics_model)

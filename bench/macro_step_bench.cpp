@@ -70,7 +70,7 @@ static void BM_DrillMacroStep(benchmark::State& state) {
   for (auto _ : state) {
     state.PauseTiming();
     Plan plan = plan_scenario(scenario, LIFELINE_FMU_DIR);
-    attach_drill(plan, scenario, tmp / "drill.script");
+    attach_drill(plan, scenario, tmp / "drill.json");
     CoSimulation sim(scenario, plan, [](const FmuLogMessage&) {});
     sim.initialize();
     ResultWriter results(tmp / "results.csv", sim.column_names());

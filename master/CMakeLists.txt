@@ -10,8 +10,7 @@ add_subdirectory(dds)
 # Scenario files.
 add_library(lifeline_scenario STATIC scenario.cpp)
 target_include_directories(lifeline_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-# The drill's script is checked by the operator's own parser (components/devices/script.h).
-target_link_libraries(lifeline_scenario PRIVATE yaml-cpp devices_model lifeline_warnings)
+target_link_libraries(lifeline_scenario PRIVATE yaml-cpp lifeline_warnings)
 
 # The master algorithm: wiring, macro-step, drill scoring, verification studies.
 add_library(lifeline_master STATIC wiring.cpp co_simulation.cpp drill_report.cpp comparison.cpp)

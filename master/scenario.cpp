@@ -76,8 +76,6 @@
 // at the offending key or value; the first problem found is the one reported.
 #include "scenario.h"
 
-#include "script.h"
-
 #include <yaml-cpp/yaml.h>
 
 #include <cerrno>
@@ -816,25 +814,8 @@ void Loader::read_drill(const Value& v) {
       drill.script.push_back(std::move(event));
     }
   }
-  // Gestures are checked by the operator's own parser as it will play them (they chain, so one
-  // is only valid after the ones before it); its line points back at the event. A script of
-  // readings and moves alone may be for any operator FMU, whose outputs the wiring checks.
-  // Head turns too: their range is the devices' rule.
-  const bool gestures = std::any_of(drill.script.begin(), drill.script.end(), [](const auto& e) {
-    return e.action == DrillAction::gesture || e.reading.starts_with("head.");
-  });
-  if (gestures) try {
-      devices::parse_script(drill_script_text(drill), "drill");
-    } catch (const devices::ScriptError& e) {
-      const std::string what = e.what();  // "drill:LINE: message"
-      int line = 0;
-      const std::size_t colon = what.find(':', 6);
-      std::from_chars(what.data() + 6, what.data() + std::min(colon, what.size()), line);
-      const std::size_t index = static_cast<std::size_t>(std::max(line - 2, 0));
-      const std::string message = colon == std::string::npos ? what : what.substr(colon + 2);
-      fail(index < drill.script.size() ? drill.script[index].mark : drill.mark, "drill.script",
-           message);
-    }
+  // What only the operator knows (a gesture's words, how gestures chain, a head turn's range)
+  // it checks in initialisation; the master points its error at the event (wiring.h).
   s_.drill = std::move(drill);
 }
 
@@ -1116,36 +1097,56 @@ Scenario Loader::load() {
 
 }  // namespace
 
-std::string drill_script_text(const Drill& drill) {
-  // Shortest round-trip decimals, so the file says 0.3 where the scenario does.
-  auto number = [](double v) {
-    char buf[32];
-    return std::string(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
-  };
-  std::string text =
-      "# time [s]  reading value [for duration [s]] | coordinate value over duration [s]"
-      "  (from the scenario)\n";
-  for (const auto& e : drill.script) {
-    if (e.action == DrillAction::gesture) {
-      text += number(e.at) + " " + e.reading + " " + e.gesture + "\n";
-      continue;
+namespace {
+
+std::string json_number(double v) {
+  char buf[32];  // the shortest round trip, so the operator reads the scenario's very double
+  return std::string(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
+}
+
+std::string json_string(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(c));
+      out += buf;
+    } else {
+      out += c;
     }
-    text += number(e.at) + " " + e.reading + " " + number(e.value);
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
+std::string drill_json(const Drill& drill) {
+  std::string text = "[";
+  for (std::size_t i = 0; i < drill.script.size(); ++i) {
+    const DrillEvent& e = drill.script[i];
+    text += i == 0 ? "\n  {" : ",\n  {";
+    text += "\"at\": " + json_number(e.at) + ", ";
     switch (e.action) {
       case DrillAction::set:
+        text += "\"set\": " + json_string(e.reading) + ", \"to\": " + json_number(e.value);
         break;
       case DrillAction::press:
-        text += " for " + number(e.duration);
+        text += "\"press\": " + json_string(e.reading) + ", \"for\": " + json_number(e.duration);
         break;
-      case DrillAction::move:  // always written, so a jump reads as one
-        text += " over " + number(e.duration);
+      case DrillAction::move:  // "over" always written, so that a jump reads as one
+        text += "\"move\": " + json_string(e.reading) + ", \"to\": " + json_number(e.value) +
+                ", \"over\": " + json_number(e.duration);
         break;
       case DrillAction::gesture:
+        text += json_string(e.reading) + ": " + json_string(e.gesture);
         break;
     }
-    text += "\n";
+    text += "}";
   }
-  return text;
+  return text + (drill.script.empty() ? "]\n" : "\n]\n");
 }
 
 bool parse_seconds_ns(const std::string& text, std::int64_t& ns) {

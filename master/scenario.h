@@ -91,21 +91,27 @@ struct DrillEvent {
   std::string reading;  // a panel reading of ICD.md ("aah_button"), or a coordinate to move
   double value = 0;     // set's and move's "to"; 1 for a press
   double duration = 0;  // s; press's "for" (> 0), move's "over" (>= 0, 0 jumps)
-  // A gesture of the scripted operator's hands (components/devices/script.h): `reading` is the
-  // hand ("right"), this the rest of the line ("flip pwr_switch on").
+  // A gesture of the operator's hands: `reading` is the hand ("right"), this what it does
+  // ("flip pwr_switch on"), which the operator reads.
   std::string gesture;
   Mark mark;
 };
 
 struct Drill {
-  std::string operator_component;  // the component whose `source` plays the script
+  std::string operator_component;  // the component whose `drill` parameter plays the script
   std::vector<DrillEvent> script;
   Mark mark;
 };
 
-// The drill's script in the operator's plain-text format (components/devices/script.h):
-// a header line, then one event a line, in the scenario's order.
-std::string drill_script_text(const Drill& drill);
+// The drill as its operator gets it (the String parameter `drill`) and the run folder keeps
+// it (drill.json): a JSON array of the events in the scenario's order, one a line, each with
+// the fields the scenario gave ("at", and "set"+"to", "press"+"for", "move"+"to"+"over", or
+// "left"/"right" and the gesture), numbers in their shortest round-trip form:
+//   [
+//     {"at": 1, "set": "pwr_switch", "to": 1},
+//     {"at": 2, "right": "flip pwr_switch on"}
+//   ]
+std::string drill_json(const Drill& drill);
 
 enum class MetricKind {
   settle,    // time from which |x - center| <= within holds until the end (per variable,

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <functional>
 #include <map>
+#include <string_view>
 
 namespace lifeline::master {
 
@@ -231,11 +232,12 @@ Plan plan_scenario(const Scenario& scenario, const std::filesystem::path& fmu_di
     int oi = 0;
     while (plan.components[oi].name != op->name) ++oi;
     const ModelDescription& md = plan.components[oi].fmu->description();
-    const ScalarVariable* source = md.find("source");
-    if (!source || source->type != VarType::string || source->causality != Causality::parameter)
+    const ScalarVariable* parameter = md.find("drill");
+    if (!parameter || parameter->type != VarType::string ||
+        parameter->causality != Causality::parameter)
       throw ScenarioError(d.mark, "drill.operator",
                           "component " + describe_component(plan.components[oi]) +
-                              " has no String parameter 'source' to play a script");
+                              " has no String parameter 'drill' to play a script");
     for (const auto& ev : d.script) {
       // A gesture moves a hand's targets: the operator must have them.
       const std::string name =
@@ -339,23 +341,69 @@ std::vector<int> gauss_seidel_order(const Plan& plan, const Scenario& scenario) 
 
 namespace lifeline::master {
 
-void attach_drill(Plan& plan, const Scenario& scenario, const std::filesystem::path& script_file) {
+void attach_drill(Plan& plan, const Scenario& scenario, const std::filesystem::path& record_file) {
   if (!scenario.drill) return;
   const Drill& d = *scenario.drill;
+  const std::string text = drill_json(d);
   {
-    std::FILE* f = std::fopen(script_file.c_str(), "w");
-    if (!f) throw std::runtime_error("cannot write " + script_file.string());
-    const std::string text = drill_script_text(d);
+    std::FILE* f = std::fopen(record_file.c_str(), "w");
+    if (!f) throw std::runtime_error("cannot write " + record_file.string());
     std::fwrite(text.data(), 1, text.size(), f);
     std::fclose(f);
   }
   for (auto& c : plan.components) {
     if (c.name != d.operator_component) continue;
     std::erase_if(c.parameters,
-                  [](const ParameterSetting& p) { return p.variable->name == "source"; });
-    c.parameters.push_back({c.fmu->description().find("source"),
-                            "script:" + std::filesystem::absolute(script_file).string(), d.mark});
+                  [](const ParameterSetting& p) { return p.variable->name == "drill"; });
+    c.parameters.push_back({c.fmu->description().find("drill"), text, d.mark});
   }
+}
+
+namespace {
+
+// "drill event K: MESSAGE" at the start of an operator's message or after a ": " (the FMU's
+// own prefix, such as the name of the call that failed): K and MESSAGE.
+bool drill_event_report(std::string_view text, std::size_t& index, std::string& message) {
+  constexpr std::string_view kTag = "drill event ";
+  for (std::size_t at = text.find(kTag); at != std::string_view::npos;
+       at = text.find(kTag, at + 1)) {
+    if (at != 0 && (at < 2 || text.substr(at - 2, 2) != ": ")) continue;
+    const char* first = text.data() + at + kTag.size();
+    const char* last = text.data() + text.size();
+    const auto [end, ec] = std::from_chars(first, last, index);
+    if (ec != std::errc() || end == first || std::string_view(end, last - end).substr(0, 2) != ": ")
+      continue;
+    message = std::string(end + 2, last);
+    return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+DrillErrors::DrillErrors(const Scenario& scenario) : scenario_(scenario) {}
+
+FmuLogSink DrillErrors::watch(FmuLogSink next) {
+  if (!scenario_.drill) return next;
+  return [state = state_, op = scenario_.drill->operator_component,
+          events = scenario_.drill->script.size(), next](const FmuLogMessage& m) {
+    std::size_t index = 0;
+    std::string message;
+    if (!state->reported && m.instance == op && m.status >= fmi2Error &&
+        drill_event_report(m.text, index, message) && index < events) {
+      state->reported = true;
+      state->index = index;
+      state->message = std::move(message);
+    }
+    if (next) next(m);
+  };
+}
+
+void DrillErrors::rethrow() const {
+  if (state_->reported)
+    throw ScenarioError(scenario_.drill->script[state_->index].mark, "drill.script",
+                        state_->message);
+  throw;
 }
 
 void place_outputs(Plan& plan, const std::filesystem::path& run_dir) {

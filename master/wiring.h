@@ -69,8 +69,34 @@ std::vector<int> gauss_seidel_order(const Plan& plan, const Scenario& scenario);
 
 namespace lifeline::master {
 
-// Writes the drill's script to `script_file` and points the operator's `source` at it.
-void attach_drill(Plan& plan, const Scenario& scenario, const std::filesystem::path& script_file);
+// Hands the drill to its operator: its `drill` parameter gets drill_json(), which is also
+// written to `record_file` (the run folder's drill.json).
+void attach_drill(Plan& plan, const Scenario& scenario, const std::filesystem::path& record_file);
+
+// The operator checks its drill in initialisation and reports the first event it cannot play
+// through the FMI logger as "drill event K: message" (K as in drill.script[K]). This turns that
+// report into the scenario's error at the event's file:line:column:
+//   DrillErrors drill(scenario);
+//   CoSimulation sim(scenario, plan, drill.watch(sink));
+//   try { sim.initialize(); } catch (...) { drill.rethrow(); }
+class DrillErrors {
+ public:
+  explicit DrillErrors(const Scenario& scenario);
+  // A sink that notes the operator's report and passes every message on to `next`.
+  FmuLogSink watch(FmuLogSink next);
+  // In a catch block: the ScenarioError of the reported event if there was one, else the
+  // exception being handled, again.
+  [[noreturn]] void rethrow() const;
+
+ private:
+  struct Report {
+    bool reported = false;
+    std::size_t index = 0;
+    std::string message;
+  };
+  const Scenario& scenario_;
+  std::shared_ptr<Report> state_ = std::make_shared<Report>();
+};
 
 // A String parameter named `output`, or ending in `.output`, is a file or folder its component
 // writes (the renderer's video or frames, the operator's recorded trace); a relative one is taken

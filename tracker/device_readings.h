@@ -12,7 +12,7 @@
 
 #include <array>
 
-namespace lifeline::devices {
+namespace lifeline::tracker {
 
 inline constexpr int kGloveJoints = 15;  // thumb, index, middle, ring, little; 3 each
 
@@ -33,4 +33,4 @@ struct OperatorPose {
   std::array<double, 3> head{};                // yaw, pitch, roll, rad (ICD.md head.*)
 };
 
-}  // namespace lifeline::devices
+}  // namespace lifeline::tracker

@@ -10,7 +10,7 @@
 
 #include "hand_parameters.h"
 
-namespace lifeline::devices {
+namespace lifeline::tracker {
 
 namespace {
 
@@ -207,4 +207,4 @@ DeviceReadings to_device_readings(const OperatorPose& p, const MappingParameters
   return d;
 }
 
-}  // namespace lifeline::devices
+}  // namespace lifeline::tracker

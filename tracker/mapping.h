@@ -38,7 +38,7 @@
 
 #include "device_readings.h"
 
-namespace lifeline::devices {
+namespace lifeline::tracker {
 
 // The controller frame's pose in the hand frame (p_H = R p_C + t, (M1)).
 struct ControllerMount {
@@ -77,4 +77,4 @@ inline OperatorPose to_operator_pose(const DeviceReadings& d, const MappingParam
 // joint's [lower, upper] give flex clipped to [0, 1], the glove's range.
 DeviceReadings to_device_readings(const OperatorPose& p, const MappingParameters& m);
 
-}  // namespace lifeline::devices
+}  // namespace lifeline::tracker

@@ -1,5 +1,5 @@
-// Pieces of the devices' error messages, shared by the script and trace parsers so that both
-// quote and print numbers alike.
+// Pieces of error messages shared by the readers of text files (traces here, the operator's
+// scripts), so that all of them quote and print numbers alike.
 #pragma once
 
 #include <array>
@@ -7,7 +7,7 @@
 #include <string>
 #include <string_view>
 
-namespace lifeline::devices {
+namespace lifeline::tracker {
 
 inline std::string quoted(std::string_view s) {
   return "'" + std::string(s) + "'";
@@ -20,4 +20,4 @@ inline std::string number_text(double v) {
   return std::string(buf.data(), res.ptr);
 }
 
-}  // namespace lifeline::devices
+}  // namespace lifeline::tracker

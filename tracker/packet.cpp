@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-namespace lifeline::devices {
+namespace lifeline::tracker {
 namespace {
 
 // Little-endian by shifts rather than memcpy of host values, so the wire format is the same
@@ -154,4 +154,4 @@ PacketStatus decode(const std::uint8_t* data, std::size_t size, Packet& out) {
   return PacketStatus::ok;
 }
 
-}  // namespace lifeline::devices
+}  // namespace lifeline::tracker

@@ -33,7 +33,7 @@
 
 #include "device_readings.h"
 
-namespace lifeline::devices {
+namespace lifeline::tracker {
 
 inline constexpr std::array<std::uint8_t, 4> kPacketMagic{'L', 'F', 'L', 'N'};
 inline constexpr std::uint16_t kPacketVersion = 1;
@@ -87,4 +87,4 @@ void encode(const Packet& packet, std::array<std::uint8_t, kPacketSize>& bytes);
 // so a bad packet never changes the pose a caller holds.
 PacketStatus decode(const std::uint8_t* data, std::size_t size, Packet& out);
 
-}  // namespace lifeline::devices
+}  // namespace lifeline::tracker

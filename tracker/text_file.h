@@ -8,7 +8,7 @@
 #include <memory>
 #include <string>
 
-namespace lifeline::devices {
+namespace lifeline::tracker {
 
 inline int read_text_file(const std::string& path, std::string& text) {
   errno = 0;
@@ -26,4 +26,4 @@ inline int read_text_file(const std::string& path, std::string& text) {
   return 0;
 }
 
-}  // namespace lifeline::devices
+}  // namespace lifeline::tracker

@@ -12,7 +12,7 @@
 #include <memory>
 #include <utility>
 
-namespace lifeline::devices {
+namespace lifeline::tracker {
 
 namespace {
 
@@ -326,7 +326,7 @@ TraceWriter::TraceWriter(const std::string& path) : path_(path) {
     throw std::runtime_error("cannot open trace file '" + path +
                              "' for writing: " + std::strerror(errno != 0 ? errno : EIO));
   }
-  std::string header = "# Lifeline trace, coordinates set (components/devices/trace.h)\n";
+  std::string header = "# Lifeline trace, coordinates set (tracker/trace.h)\n";
   const auto& names = trace_column_names(TraceColumns::coordinates);
   for (std::size_t i = 0; i < names.size(); ++i) header += (i ? "," : "") + names[i];
   header += '\n';
@@ -397,4 +397,4 @@ void TraceWriter::write(double t, const OperatorPose& p) {
   last_time_ = t;
 }
 
-}  // namespace lifeline::devices
+}  // namespace lifeline::tracker

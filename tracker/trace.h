@@ -48,7 +48,7 @@
 #include "device_readings.h"
 #include "mapping.h"
 
-namespace lifeline::devices {
+namespace lifeline::tracker {
 
 struct TraceError : std::runtime_error {
   TraceError(std::string file, int line, const std::string& message);
@@ -117,4 +117,4 @@ class TraceWriter {
   double last_time_ = 0;
 };
 
-}  // namespace lifeline::devices
+}  // namespace lifeline::tracker

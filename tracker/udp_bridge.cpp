@@ -14,7 +14,7 @@
 #include <cstring>
 #include <stdexcept>
 
-namespace lifeline::devices {
+namespace lifeline::tracker {
 namespace {
 
 // Long enough to stop within a blink of a request, short of a busy loop: 50 wake-ups a second.
@@ -306,7 +306,7 @@ Snapshot UdpBridge::latest() const {
 }
 
 std::string UdpBridge::describe_rejections() const {
-  return lifeline::devices::describe_rejections(latest().counters);
+  return lifeline::tracker::describe_rejections(latest().counters);
 }
 
 void UdpBridge::receive_loop(std::stop_token stop) {
@@ -431,4 +431,4 @@ void UdpSender::send_raw(const std::uint8_t* data, std::size_t size) {
   }
 }
 
-}  // namespace lifeline::devices
+}  // namespace lifeline::tracker

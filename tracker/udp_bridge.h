@@ -24,7 +24,7 @@
 #include "device_readings.h"
 #include "packet.h"
 
-namespace lifeline::devices {
+namespace lifeline::tracker {
 
 // Why the bridge dropped a datagram: decode's reasons, then the bridge's own.
 enum class Rejection : std::uint8_t {
@@ -175,4 +175,4 @@ class UdpSender {
   std::array<std::uint8_t, kPacketSize> buffer_{};
 };
 
-}  // namespace lifeline::devices
+}  // namespace lifeline::tracker

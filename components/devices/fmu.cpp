@@ -1,8 +1,9 @@
 // devices as an FMU: the operator. One of four sources (ICD.md `source`) gives the hands'
-// targets q_d and the head's angles: none (the rest pose), script:PATH (scripted.h: readings,
+// targets q_d and the head's angles: none (the rest pose), script:PATH (script.h: readings,
 // hand moves and gestures), trace:PATH (a recorded session, trace.h), or udp:HOST:PORT (the
-// tracker bridge, udp_bridge.h, for a person in the loop: run it with --realtime). What a
-// source delivered can be recorded into a trace (trace.output) and replayed exactly.
+// tracker bridge, udp_bridge.h, for a person in the loop: run it with --realtime). A master's
+// drill (`drill`, drill.h) is played instead of the source when given. What was delivered can
+// be recorded into a trace (trace.output) and replayed exactly.
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -10,6 +11,7 @@
 #include <string>
 
 #include "component.h"
+#include "drill.h"
 #include "hand_parameters.h"
 #include "mapping.h"
 #include "script.h"
@@ -80,13 +82,16 @@ class DevicesComponent final : public sdk::Component {
                 "record what the source delivered, every step, into this trace (CSV); empty: no");
     p.parameter("bridge.allow", allow_, "127.0.0.1",
                 "bridge: IPv4 senders accepted, comma-separated, or any");
-    const BridgeOptions d;
+    const tracker::BridgeOptions d;
     p.parameter("bridge.timeout", timeout_, d.timeout.count(), "s",
                 "bridge: readings older than this are stale (connected goes false)");
     p.parameter("bridge.hold", hold_, d.hold_time.count(), "s",
                 "bridge: then the last pose is held this long");
     p.parameter("bridge.ease", ease_, d.ease_time.count(), "s",
                 "bridge: then the pose eases to the rest pose over this long");
+    p.parameter("drill", drill_, "",
+                "a master's drill, its events as JSON (drill.h), played instead of the source; "
+                "empty: none");
   }
 
   void initialize() override {
@@ -121,7 +126,7 @@ class DevicesComponent final : public sdk::Component {
     // After a state restore the run may pass the same times again; the trace keeps the first.
     if (writer_->rows() > 0 && t <= recorded_until_) return;
     recorded_until_ = t;
-    OperatorPose pose;
+    tracker::OperatorPose pose;
     pose.qd = targets_.qd;
     pose.head = head_;
     writer_->write(t, pose);
@@ -130,7 +135,7 @@ class DevicesComponent final : public sdk::Component {
   void update_outputs() override {
     if (bridge_) return;  // set by the step, from the wall clock
     if (trace_) {
-      OperatorPose pose;
+      tracker::OperatorPose pose;
       trace_->evaluate(time_, pose, targets_.qd_dot);
       targets_.qd = pose.qd;
       head_ = pose.head;
@@ -143,14 +148,14 @@ class DevicesComponent final : public sdk::Component {
 
   void terminate() override {
     if (!bridge_) return;
-    const Snapshot s = bridge_->latest();
+    const tracker::Snapshot s = bridge_->latest();
     char text[256];
     std::snprintf(
         text, sizeof text,
         "bridge %s: %llu packets accepted, %llu rejected (%s)%s%s%s, %llu missed",
         bridge_->local_endpoint().c_str(), static_cast<unsigned long long>(s.counters.received),
         static_cast<unsigned long long>(s.counters.rejected_total()),
-        describe_rejections(s.counters).c_str(), s.any_rejected ? ", the last from " : "",
+        tracker::describe_rejections(s.counters).c_str(), s.any_rejected ? ", the last from " : "",
         s.any_rejected ? s.last_rejected_sender.data() : "",
         s.any_rejected ? (std::string(" (") + to_string(s.last_rejection) + ")").c_str() : "",
         static_cast<unsigned long long>(s.counters.sequence_gaps));
@@ -158,18 +163,18 @@ class DevicesComponent final : public sdk::Component {
   }
 
   void restored() override {
-    if (source_ != loaded_source_) load_source();
+    if (source_ != loaded_source_ || drill_ != loaded_drill_) load_source();
   }
 
  private:
   // The bridge's latest readings, held or eased when the link is quiet, mapped to q_d. The
   // rate is the backward difference, which a replay of the recording reproduces exactly.
   void take_live_readings(double h) {
-    const Snapshot s = bridge_->latest();
+    const tracker::Snapshot s = bridge_->latest();
     const auto now = std::chrono::steady_clock::now();
-    const LiveState live = live_state(s, now, neutral_, options_);
-    const OperatorPose pose =
-        to_operator_pose(live.readings, figure2_mapping(), have_previous_ ? &previous_ : nullptr);
+    const tracker::LiveState live = tracker::live_state(s, now, neutral_, options_);
+    const tracker::OperatorPose pose = tracker::to_operator_pose(
+        live.readings, tracker::figure2_mapping(), have_previous_ ? &previous_ : nullptr);
     for (int hand = 0; hand < kHands; ++hand)
       for (int k = 0; k < kHandCoordinates; ++k) {
         targets_.qd_dot[hand][k] =
@@ -183,8 +188,9 @@ class DevicesComponent final : public sdk::Component {
     received_ = static_cast<int>(s.counters.received);
     rejected_ = static_cast<int>(s.counters.rejected_total());
     gaps_ = static_cast<int>(s.counters.sequence_gaps);
-    latency_ =
-        live.mode == LiveMode::fresh ? std::chrono::duration<double>(now - s.arrival).count() : 0.0;
+    latency_ = live.mode == tracker::LiveMode::fresh
+                   ? std::chrono::duration<double>(now - s.arrival).count()
+                   : 0.0;
   }
 
   // A relative path is looked up in the working directory first, then in resources/.
@@ -203,26 +209,35 @@ class DevicesComponent final : public sdk::Component {
     trace_.reset();
     bridge_.reset();
     loaded_source_ = source_;
+    loaded_drill_ = drill_;
+    if (!drill_.empty()) {
+      try {
+        script_ = parse_drill(drill_);
+      } catch (const DrillError& e) {
+        throw sdk::ModelError(e.what());  // "drill event K: ...", which the master places
+      }
+      return;
+    }
     if (source_ == "none" || source_.empty()) return;
     auto starts = [&](const char* prefix) { return source_.rfind(prefix, 0) == 0; };
     try {
       if (starts("script:")) {
         script_ = load_script(resolve(source_.substr(7)));
       } else if (starts("trace:")) {
-        trace_ = Trace::load(resolve(source_.substr(6)), figure2_mapping());
+        trace_ = tracker::Trace::load(resolve(source_.substr(6)), tracker::figure2_mapping());
       } else if (starts("udp:")) {
-        const UdpEndpoint where = parse_udp_source(source_);
-        options_ = BridgeOptions{};
+        const tracker::UdpEndpoint where = tracker::parse_udp_source(source_);
+        options_ = tracker::BridgeOptions{};
         options_.allowed_senders = split_senders(allow_);
         options_.timeout = std::chrono::duration<double>(timeout_);
         options_.hold_time = std::chrono::duration<double>(hold_);
         options_.ease_time = std::chrono::duration<double>(ease_);
-        OperatorPose rest;
+        tracker::OperatorPose rest;
         for (int hand = 0; hand < kHands; ++hand)
           for (int k = 0; k < kHandCoordinates; ++k)
             rest.qd[hand][k] = hand_rest(static_cast<Hand>(hand), k);
-        neutral_ = to_device_readings(rest, figure2_mapping());
-        bridge_ = std::make_unique<UdpBridge>(where.host, where.port, options_);
+        neutral_ = tracker::to_device_readings(rest, tracker::figure2_mapping());
+        bridge_ = std::make_unique<tracker::UdpBridge>(where.host, where.port, options_);
         log("bridge listening on " + bridge_->local_endpoint());
       } else {
         throw std::runtime_error("'" + source_ +
@@ -235,15 +250,16 @@ class DevicesComponent final : public sdk::Component {
   }
 
   std::string source_, loaded_source_, record_, allow_ = "127.0.0.1";
+  std::string drill_, loaded_drill_;
   double timeout_ = 0.25, hold_ = 0.25, ease_ = 1.0;
   Script script_;
-  std::optional<Trace> trace_;
-  std::unique_ptr<UdpBridge> bridge_;
-  BridgeOptions options_;
-  DeviceReadings neutral_;
-  OperatorPose previous_;
+  std::optional<tracker::Trace> trace_;
+  std::unique_ptr<tracker::UdpBridge> bridge_;
+  tracker::BridgeOptions options_;
+  tracker::DeviceReadings neutral_;
+  tracker::OperatorPose previous_;
   bool have_previous_ = false, recorded_start_ = false;
-  std::optional<TraceWriter> writer_;
+  std::optional<tracker::TraceWriter> writer_;
   PanelReadings readings_{};
   HandTargets targets_{};
   std::array<double, 3> head_{};

@@ -17,6 +17,11 @@
 
 namespace lifeline::devices {
 
+// The text helpers the trace reader uses too, so that both word their errors alike.
+using tracker::number_text;
+using tracker::quoted;
+using tracker::read_text_file;
+
 namespace {
 
 // ICD.md panel names, in the order of Reading.
@@ -70,7 +75,7 @@ bool parse_number(std::string_view field, double& out) {
 }
 
 [[noreturn]] void fail(std::string_view source, int line, const std::string& message) {
-  throw ScriptError(std::string(source) + ":" + std::to_string(line) + ": " + message);
+  throw ScriptError(source, line, message);
 }
 
 constexpr const char* kCoordinates = "(valid: left.qd[K], right.qd[K], K = 1..21)";
@@ -122,16 +127,53 @@ CoordinateParse parse_coordinate(std::string_view name, Hand& hand, int& coordin
   return CoordinateParse::ok;
 }
 
+// The rules an event obeys however it was written (a line of text or a drill's event).
+
+void check_time(double time, std::string_view source_name, int line_no) {
+  if (time < 0) {
+    fail(source_name, line_no, "time must be non-negative, got " + number_text(time));
+  }
+}
+
+Reading reading_named(std::string_view name, std::string_view source_name, int line_no) {
+  Reading reading{};
+  if (!parse_reading(name, reading)) {
+    fail(source_name, line_no,
+         "unknown reading " + quoted(name) + " (valid: " + valid_names() + ")");
+  }
+  return reading;
+}
+
+// Toggles and buttons read [0, 1], joystick axes [-1, 1] (ICD.md).
+void check_reading_value(Reading reading, double value, std::string_view source_name, int line_no) {
+  const double lo = is_joystick(reading) ? -1.0 : 0.0;
+  if (value < lo || value > 1.0) {
+    fail(source_name, line_no,
+         "value " + number_text(value) + " for " + std::string(reading_name(reading)) +
+             " out of range [" + number_text(lo) + ", 1]");
+  }
+}
+
+void check_hold(double duration, std::string_view source_name, int line_no) {
+  if (!(duration > 0)) {
+    fail(source_name, line_no, "duration must be positive, got " + number_text(duration));
+  }
+}
+
+void check_move_duration(double duration, std::string_view source_name, int line_no) {
+  if (duration < 0) {
+    fail(source_name, line_no,
+         "duration must be non-negative (0 jumps), got " + number_text(duration));
+  }
+}
+
 // A panel event: TIME READING VALUE [for DURATION].
 ScriptEvent parse_event(const std::vector<std::string_view>& fields, double time,
                         std::string_view source_name, int line_no) {
   ScriptEvent ev;
   ev.line = line_no;
   ev.time = time;
-  if (!parse_reading(fields[1], ev.reading)) {
-    fail(source_name, line_no,
-         "unknown reading " + quoted(fields[1]) + " (valid: " + valid_names() + ")");
-  }
+  ev.reading = reading_named(fields[1], source_name, line_no);
   const std::string name(reading_name(ev.reading));
   if (fields.size() < 3) {
     fail(source_name, line_no,
@@ -140,22 +182,14 @@ ScriptEvent parse_event(const std::vector<std::string_view>& fields, double time
   if (!parse_number(fields[2], ev.value)) {
     fail(source_name, line_no, "bad number " + quoted(fields[2]) + " for value of " + name);
   }
-  // Toggles and buttons read [0, 1], joystick axes [-1, 1] (ICD.md).
-  const double lo = is_joystick(ev.reading) ? -1.0 : 0.0;
-  if (ev.value < lo || ev.value > 1.0) {
-    fail(source_name, line_no,
-         "value " + number_text(ev.value) + " for " + name + " out of range [" + number_text(lo) +
-             ", 1]");
-  }
+  check_reading_value(ev.reading, ev.value, source_name, line_no);
   std::size_t used = 3;
   if (fields.size() > 3 && fields[3] == "for") {
     if (fields.size() < 5) fail(source_name, line_no, "missing duration after 'for'");
     if (!parse_number(fields[4], ev.duration)) {
       fail(source_name, line_no, "bad number " + quoted(fields[4]) + " for duration");
     }
-    if (!(ev.duration > 0)) {
-      fail(source_name, line_no, "duration must be positive, got " + number_text(ev.duration));
-    }
+    check_hold(ev.duration, source_name, line_no);
     used = 5;
   } else if (fields.size() > 3 && fields[3] == "over") {
     fail(source_name, line_no,
@@ -185,10 +219,7 @@ void parse_value_over(const std::vector<std::string_view>& fields, std::string_v
     if (!parse_number(fields[4], duration)) {
       fail(source_name, line_no, "bad number " + quoted(fields[4]) + " for duration");
     }
-    if (duration < 0) {
-      fail(source_name, line_no,
-           "duration must be non-negative (0 jumps), got " + number_text(duration));
-    }
+    check_move_duration(duration, source_name, line_no);
     used = 5;
   } else if (fields.size() > 3 && fields[3] == "for") {
     fail(source_name, line_no,
@@ -199,13 +230,8 @@ void parse_value_over(const std::vector<std::string_view>& fields, std::string_v
   }
 }
 
-// A hand move: TIME SIDE.qd[K] VALUE [over DURATION].
-HandMove parse_move(const std::vector<std::string_view>& fields, double time,
-                    std::string_view source_name, int line_no) {
-  HandMove m;
-  m.line = line_no;
-  m.time = time;
-  const std::string_view written = fields[1];
+// A hand move's target, SIDE.qd[K], into m.hand and m.coordinate.
+void hand_target(std::string_view written, HandMove& m, std::string_view source_name, int line_no) {
   switch (parse_coordinate(written, m.hand, m.coordinate)) {
     case CoordinateParse::ok:
       break;
@@ -223,8 +249,35 @@ HandMove parse_move(const std::vector<std::string_view>& fields, double time,
     case CoordinateParse::unknown:
       fail(source_name, line_no, "unknown coordinate " + quoted(written) + " " + kCoordinates);
   }
-  parse_value_over(fields, written, source_name, line_no, m.to, m.duration);
+}
+
+// A hand move: TIME SIDE.qd[K] VALUE [over DURATION].
+HandMove parse_move(const std::vector<std::string_view>& fields, double time,
+                    std::string_view source_name, int line_no) {
+  HandMove m;
+  m.line = line_no;
+  m.time = time;
+  hand_target(fields[1], m, source_name, line_no);
+  parse_value_over(fields, fields[1], source_name, line_no, m.to, m.duration);
   return m;
+}
+
+int head_axis(std::string_view written, std::string_view source_name, int line_no) {
+  int axis = 0;
+  if (!parse_head_angle(written, axis)) {
+    fail(source_name, line_no,
+         "unknown head angle " + quoted(written) + " (valid: head.yaw, head.pitch, head.roll)");
+  }
+  return axis;
+}
+
+void check_head_angle(std::string_view written, double to, std::string_view source_name,
+                      int line_no) {
+  if (std::abs(to) > std::numbers::pi) {
+    fail(source_name, line_no,
+         "value " + number_text(to) + " for " + std::string(written) +
+             " out of range [-pi, pi] rad");
+  }
 }
 
 // A head move: TIME head.ANGLE VALUE [over DURATION].
@@ -233,16 +286,9 @@ HeadMove parse_head_move(const std::vector<std::string_view>& fields, double tim
   HeadMove m;
   m.line = line_no;
   m.time = time;
-  if (!parse_head_angle(fields[1], m.axis)) {
-    fail(source_name, line_no,
-         "unknown head angle " + quoted(fields[1]) + " (valid: head.yaw, head.pitch, head.roll)");
-  }
+  m.axis = head_axis(fields[1], source_name, line_no);
   parse_value_over(fields, fields[1], source_name, line_no, m.to, m.duration);
-  if (std::abs(m.to) > std::numbers::pi) {
-    fail(source_name, line_no,
-         "value " + number_text(m.to) + " for " + std::string(fields[1]) +
-             " out of range [-pi, pi] rad");
-  }
+  check_head_angle(fields[1], m.to, source_name, line_no);
   return m;
 }
 
@@ -425,7 +471,9 @@ void sort_and_chain(Script& script) {
 
 // Expands the gestures, in time order, into moves: each from the hand's targets at its time
 // (the coordinate moves and the earlier gestures), what the hand holds carried along.
-void expand_gestures(Script& script, std::vector<Gesture>& gestures, std::string_view source_name) {
+// `place` names where a gesture was written inside a message ("line" of a text, "drill event").
+void expand_gestures(Script& script, std::vector<Gesture>& gestures, std::string_view source_name,
+                     std::string_view place) {
   std::stable_sort(gestures.begin(), gestures.end(),
                    [](const Gesture& a, const Gesture& b) { return a.time < b.time; });
   std::array<HandState, kHands> state{rest_state(Hand::left), rest_state(Hand::right)};
@@ -438,8 +486,8 @@ void expand_gestures(Script& script, std::vector<Gesture>& gestures, std::string
     if (g.time < busy_until[h] - 1e-9) {
       fail(source_name, g.line,
            "gesture starts at " + number_text(g.time) + " s, before the " +
-               std::string(g.hand == Hand::left ? "left" : "right") + " hand's gesture of line " +
-               std::to_string(busy_line[h]) + " ends at " +
+               std::string(g.hand == Hand::left ? "left" : "right") + " hand's gesture of " +
+               std::string(place) + " " + std::to_string(busy_line[h]) + " ends at " +
                number_text(std::round(busy_until[h] * 1e9) / 1e9) + " s");
     }
     sort_and_chain(script);
@@ -455,7 +503,52 @@ void expand_gestures(Script& script, std::vector<Gesture>& gestures, std::string
   }
 }
 
+// Events may be given out of order; evaluate() wants them by time, and equal times keep the
+// order given so the later one wins. Then the gestures are played out and every move chained.
+void finish(Script& script, std::vector<Gesture>& gestures, std::string_view source_name,
+            std::string_view place) {
+  std::stable_sort(script.events.begin(), script.events.end(),
+                   [](const ScriptEvent& a, const ScriptEvent& b) { return a.time < b.time; });
+  if (!gestures.empty()) expand_gestures(script, gestures, source_name, place);
+  sort_and_chain(script);
+}
+
+// A drill's events are placed by their index in it ("drill event 3").
+constexpr std::string_view kDrill = "drill";
+
+// A drill's set (a value held) or press (1 for a while), checked as a script line is.
+ScriptEvent drill_reading(const DrillEvent& e, int index) {
+  ScriptEvent ev{.time = e.at, .value = e.value, .line = index};
+  ev.reading = reading_named(e.target, kDrill, index);
+  check_reading_value(ev.reading, ev.value, kDrill, index);
+  if (e.action == DrillAction::press) {
+    ev.duration = e.duration;
+    check_hold(ev.duration, kDrill, index);
+  }
+  return ev;
+}
+
+HeadMove drill_head_move(const DrillEvent& e, int index) {
+  HeadMove m{.time = e.at, .to = e.value, .duration = e.duration, .line = index};
+  m.axis = head_axis(e.target, kDrill, index);
+  check_move_duration(m.duration, kDrill, index);
+  check_head_angle(e.target, m.to, kDrill, index);
+  return m;
+}
+
 }  // namespace
+
+ScriptError::ScriptError(std::string_view source, int line_no, const std::string& text)
+    : std::runtime_error(std::string(source) + (line_no > 0 ? ":" + std::to_string(line_no) : "") +
+                         ": " + text),
+      line(line_no),
+      message(text) {}
+
+DrillError::DrillError(int index, const std::string& text)
+    : std::runtime_error((index >= 0 ? "drill event " + std::to_string(index) : "drill") + ": " +
+                         text),
+      event(index),
+      message(text) {}
 
 std::string_view reading_name(Reading r) {
   const int i = static_cast<int>(r);
@@ -507,9 +600,7 @@ Script parse_script(std::string_view text, std::string_view source_name) {
     if (!parse_number(fields[0], time)) {
       fail(source_name, line_no, "bad number " + quoted(fields[0]) + " for time");
     }
-    if (time < 0) {
-      fail(source_name, line_no, "time must be non-negative, got " + number_text(time));
-    }
+    check_time(time, source_name, line_no);
     if (fields.size() < 2) {
       fail(source_name, line_no,
            "missing reading and value (expected TIME READING VALUE [for DURATION])");
@@ -524,18 +615,52 @@ Script parse_script(std::string_view text, std::string_view source_name) {
       script.events.push_back(parse_event(fields, time, source_name, line_no));
     }
   }
-  // Events may be written out of order; evaluate() wants them by time, and equal times keep
-  // the order of the text so the later line wins.
-  std::stable_sort(script.events.begin(), script.events.end(),
-                   [](const ScriptEvent& a, const ScriptEvent& b) { return a.time < b.time; });
-  if (!gestures.empty()) expand_gestures(script, gestures, source_name);
-  sort_and_chain(script);
+  finish(script, gestures, source_name, "line");
+  return script;
+}
+
+Script drill_script(const std::vector<DrillEvent>& drill) {
+  Script script;
+  std::vector<Gesture> gestures;
+  try {
+    for (std::size_t i = 0; i < drill.size(); ++i) {
+      const DrillEvent& e = drill[i];
+      const int index = static_cast<int>(i);
+      check_time(e.at, kDrill, index);
+      switch (e.action) {
+        case DrillAction::set:
+        case DrillAction::press:
+          script.events.push_back(drill_reading(e, index));
+          break;
+        case DrillAction::move:
+          if (e.target.starts_with("head.")) {
+            script.head_moves.push_back(drill_head_move(e, index));
+          } else {
+            HandMove m{.time = e.at, .to = e.value, .duration = e.duration, .line = index};
+            hand_target(e.target, m, kDrill, index);
+            check_move_duration(m.duration, kDrill, index);
+            script.moves.push_back(m);
+          }
+          break;
+        case DrillAction::gesture: {
+          // The words a script line has after its hand: the gesture's grammar is the same.
+          std::vector<std::string_view> fields{"", e.hand == Hand::left ? "left" : "right"};
+          for (const std::string_view word : split_fields(e.gesture)) fields.push_back(word);
+          gestures.push_back(parse_gesture(fields, e.at, kDrill, index));
+          break;
+        }
+      }
+    }
+    finish(script, gestures, kDrill, "drill event");
+  } catch (const ScriptError& e) {
+    throw DrillError(e.line, e.message);
+  }
   return script;
 }
 
 Script load_script(const std::string& path) {
   const auto fail_read = [&path](int err) {
-    throw ScriptError(path + ": cannot read: " + std::strerror(err));
+    throw ScriptError(path, 0, std::string("cannot read: ") + std::strerror(err));
   };
   std::string text;
   if (const int err = read_text_file(path, text)) fail_read(err);

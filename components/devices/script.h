@@ -145,13 +145,41 @@ struct Script {
   std::vector<HeadMove> head_moves;  // in time order (stable for equal times)
 };
 
-// Thrown with "SOURCE:LINE: message" (SOURCE is the file name or label given).
+// Thrown with "SOURCE:LINE: message" (SOURCE is the file name or label given), or
+// "SOURCE: message" for the text as a whole.
 struct ScriptError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+  ScriptError(std::string_view source, int line, const std::string& message);
+  int line = 0;         // 1-based; 0 for the text as a whole
+  std::string message;  // without the place
 };
 
 Script parse_script(std::string_view text, std::string_view source_name);
 Script load_script(const std::string& path);  // ScriptError also for an unreadable file
+
+// A drill as a master hands it over (drill.h reads it from the `drill` parameter): the events
+// of a scenario's drill (docs/scenario-format.md), in its order, each with the fields it wrote.
+enum class DrillAction { set, press, move, gesture };
+struct DrillEvent {
+  double at = 0;  // s
+  DrillAction action = DrillAction::set;
+  std::string target;   // set, press: a panel reading; move: a hand coordinate or head angle
+  double value = 0;     // set's and move's "to" (a press is 1)
+  double duration = 0;  // s; press's "for", move's "over" (0 jumps)
+  Hand hand{};          // a gesture's
+  std::string gesture;  // a gesture's words, as after the hand in a script line
+};
+
+// Thrown with "drill event K: message", K the event's 0-based position in the drill (as the
+// scenario's drill.script[K]), or "drill: message" (event -1) for the drill as a whole.
+struct DrillError : std::runtime_error {
+  DrillError(int event, const std::string& message);
+  int event = -1;
+  std::string message;  // without the place
+};
+
+// The script of a drill: every event checked by the rules of a script line, the gestures
+// chained as a script's are.
+Script drill_script(const std::vector<DrillEvent>& drill);
 
 using PanelReadings = std::array<double, reading_count>;
 

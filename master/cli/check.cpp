@@ -27,11 +27,16 @@ void add_check_command(CLI::App& app, int& exit_code) {
     try {
       const master::Scenario scenario = master::load_scenario(*file);
       std::filesystem::create_directories(tmp);
-      master::Plan plan = prepare_plan(scenario, tmp / "drill.script");
+      master::Plan plan = prepare_plan(scenario, tmp / "drill.json");
       const auto comparisons = master::plan_comparisons(scenario, plan);
       auto log = spdlog::default_logger();
-      master::CoSimulation sim(scenario, plan, fmu_log_sink(log));
-      sim.initialize();
+      master::DrillErrors drill_errors(scenario);
+      master::CoSimulation sim(scenario, plan, drill_errors.watch(fmu_log_sink(log)));
+      try {
+        sim.initialize();
+      } catch (...) {
+        drill_errors.rethrow();  // a drill event the operator cannot play, at its place
+      }
       std::string order;
       for (int c : plan.order) order += (order.empty() ? "" : ", ") + plan.components[c].name;
       std::printf(

@@ -111,10 +111,12 @@ void add_run_command(CLI::App& app, int& exit_code) {
     std::optional<master::Plan> plan;
     std::unique_ptr<master::CoSimulation> sim;
     std::vector<master::ComparisonPlan> comparisons;
+    master::DrillErrors drill_errors(scenario);
     try {
-      plan = prepare_plan(scenario, dir / "drill.script");
+      plan = prepare_plan(scenario, dir / "drill.json");
       comparisons = master::plan_comparisons(scenario, *plan);
-      sim = std::make_unique<master::CoSimulation>(scenario, *plan, fmu_log_sink(log));
+      sim = std::make_unique<master::CoSimulation>(scenario, *plan,
+                                                   drill_errors.watch(fmu_log_sink(log)));
       // Where each component runs: --distributed puts each on a node of its own, else the
       // scenario's placement ("" = in this process).
       std::vector<std::string> node_of;
@@ -151,7 +153,11 @@ void add_run_command(CLI::App& app, int& exit_code) {
                   cluster->size(), spawn ? "local" : "external", domain, tag, network.address,
                   where);
       }
-      sim->initialize();
+      try {
+        sim->initialize();
+      } catch (...) {
+        drill_errors.rethrow();  // a drill event the operator cannot play, at its place
+      }
     } catch (const std::exception& e) {
       log->error("{}", e.what());
       if (cluster && nodes && cluster->lost_node() >= 0)

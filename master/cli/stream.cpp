@@ -17,10 +17,10 @@
 namespace lifeline::cli {
 
 void add_stream_command(CLI::App& app, int& exit_code) {
-  auto* cmd = app.add_subcommand(
-      "stream",
-      "Send a recorded trace (CSV, docs in components/devices/trace.h) to a UDP bridge as "
-      "tracker packets, paced by the wall clock.");
+  auto* cmd =
+      app.add_subcommand("stream",
+                         "Send a recorded trace (CSV, docs in tracker/trace.h) to a UDP bridge as "
+                         "tracker packets, paced by the wall clock.");
   struct Options {
     std::string file, to = "udp:127.0.0.1:47800";
     double rate = 500.0, speed = 1.0, delay = 0.0;
@@ -40,18 +40,18 @@ void add_stream_command(CLI::App& app, int& exit_code) {
       ->check(CLI::NonNegativeNumber);
   cmd->callback([o, &exit_code] {
     try {
-      const devices::MappingParameters& mapping = devices::figure2_mapping();
-      const devices::Trace trace = devices::Trace::load(o->file, mapping);
-      const devices::UdpEndpoint to = devices::parse_udp_source(o->to);
-      devices::UdpSender sender(to.host, to.port);
+      const tracker::MappingParameters& mapping = tracker::figure2_mapping();
+      const tracker::Trace trace = tracker::Trace::load(o->file, mapping);
+      const tracker::UdpEndpoint to = tracker::parse_udp_source(o->to);
+      tracker::UdpSender sender(to.host, to.port);
       std::this_thread::sleep_for(std::chrono::duration<double>(o->delay));
       using clock = std::chrono::steady_clock;
       const auto start = clock::now();
       const double duration = trace.end() - trace.start();
       const long packets = std::lround(std::floor(duration / o->speed * o->rate)) + 1;
-      devices::OperatorPose pose;
+      tracker::OperatorPose pose;
       std::array<std::array<double, 21>, 2> rates{};
-      devices::Packet packet;
+      tracker::Packet packet;
       for (long k = 0; k < packets; ++k) {
         const auto due = start + std::chrono::duration_cast<clock::duration>(
                                      std::chrono::duration<double>(k / o->rate));
@@ -60,7 +60,7 @@ void add_stream_command(CLI::App& app, int& exit_code) {
         packet.sequence = static_cast<std::uint32_t>(k + 1);
         packet.timestamp_ns = static_cast<std::uint64_t>(
             std::chrono::duration_cast<std::chrono::nanoseconds>(clock::now() - start).count());
-        packet.readings = devices::to_device_readings(pose, mapping);
+        packet.readings = tracker::to_device_readings(pose, mapping);
         sender.send(packet);
       }
       spdlog::info("stream: {} packets to {}:{} over {:.3f} s", packets, to.host, to.port,

@@ -365,7 +365,7 @@ TEST_F(Master, MacroStepsAllocateNothing) {
     text.replace(text.find("stop: 150"), 9, "stop: " + stop);
     Scenario s;
     Plan p = plan(write("a.yaml", text), s);
-    attach_drill(p, s, dir_ / "drill.script");
+    attach_drill(p, s, dir_ / "drill.json");
     CoSimulation sim(s, p, [](const FmuLogMessage&) {});
     sim.initialize();
     DrillScore score(s, p, sim);

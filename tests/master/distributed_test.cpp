@@ -270,7 +270,7 @@ TEST_F(Distributed, MacroStepsAllocateNothingOnTheMasterSide) {
     std::ofstream(file) << text;
     m::Scenario s = m::load_scenario(file);
     m::Plan p = m::plan_scenario(s, LIFELINE_FMU_DIR);
-    m::attach_drill(p, s, dir_ / "drill.script");
+    m::attach_drill(p, s, dir_ / "drill.json");
     const std::uint64_t run = dds::new_run_id();
     const int domain = dds::Participant::domain_for(run);
     dds::NodeProcesses nodes;

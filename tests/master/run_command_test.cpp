@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -38,7 +39,9 @@ TEST_F(RunCommand, DefaultDrillPassesWithAReport) {
     EXPECT_NE(r.output.find(metric), std::string::npos) << metric;
   EXPECT_TRUE(fs::exists(dir_ / "out" / "results.csv"));
   EXPECT_EQ(slurp(dir_ / "out" / "report.txt").substr(0, 26), "Drill tumble_arrest: PASS\n");
-  EXPECT_NE(slurp(dir_ / "out" / "drill.script").find("2 aah_button 1 for 0.3"), std::string::npos);
+  EXPECT_NE(
+      slurp(dir_ / "out" / "drill.json").find(R"({"at": 2, "press": "aah_button", "for": 0.3})"),
+      std::string::npos);
 }
 
 TEST_F(RunCommand, SameScenarioGivesByteIdenticalResults) {
@@ -72,6 +75,31 @@ TEST_F(RunCommand, InvalidScenarioExitsTwoWithItsPlace) {
   r = lifeline("check " + (dir_ / "bad.yaml").string());
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("bad.yaml:2:23: time.step"), std::string::npos) << r.output;
+}
+
+// A gesture the operator cannot play is found in its initialisation and pointed at in the
+// scenario: `check` and `run` both say where, before the first step.
+TEST_F(RunCommand, ADrillEventTheOperatorCannotPlayIsReportedAtItsLine) {
+  std::string text = slurp(drill_);
+  const std::string press = "    - {at: 20.0, press: rtrn_button, for: 0.3}\n";
+  const std::size_t at = text.find(press);
+  ASSERT_NE(at, std::string::npos);
+  text.insert(at + press.size(), "    - {at: 21, right: wave hello}\n");
+  // The line after the press; the column of the gesture's words.
+  const int line = static_cast<int>(std::count(text.begin(), text.begin() + at, '\n')) + 2;
+  const fs::path file = dir_ / "wave.yaml";
+  std::ofstream(file) << text;
+  const std::string place = file.string() + ":" + std::to_string(line) + ":23: ";
+  for (const std::string& command :
+       {"check " + file.string(), "run " + file.string() + " -o " + (dir_ / "out").string()}) {
+    SCOPED_TRACE(command);
+    const auto r = lifeline(command);
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find(place + "drill.script: unknown gesture 'wave' (valid: reach, press, "
+                                    "flip, grasp, deflect, release, push)"),
+              std::string::npos)
+        << r.output;
+  }
 }
 
 TEST_F(RunCommand, CheckValidatesWithoutRunning) {

@@ -1,6 +1,8 @@
-# scenario_test also writes drills into the devices' script format (wiring) and reads them back.
+# scenario_test also hands drills to the devices (their JSON, read back by the operator's own
+# reader) and initialises the project's operator on drills it cannot play.
 lifeline_add_test(scenario_test SOURCES scenario_test.cpp
-                  LIBRARIES lifeline_scenario lifeline_master devices_model)
+                  LIBRARIES lifeline_scenario lifeline_master devices_model
+                  DEPENDS body_dynamics_fmu panel_logic_fmu devices_fmu)
 
 # scenarios/hand_flips_pwr.yaml: its poses checked by the hand's forward kinematics, and the
 # drill run end to end (devices -> hand_dynamics -> panel_logic).

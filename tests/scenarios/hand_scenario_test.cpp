@@ -9,11 +9,11 @@
 #include <string>
 #include <vector>
 
+#include "drill.h"
 #include "forward_kinematics.h"
 #include "scenario.h"
 #include "scene.h"
 #include "scratch_dir.h"
-#include "script.h"
 #include "test_files.h"
 #include "wiring.h"
 
@@ -29,10 +29,10 @@ const std::string kScenario = std::string(LIFELINE_SOURCE_DIR) + "/scenarios/han
 constexpr int kRight = 1;
 const int kIndexTip = hd::finger_body(1, 2);
 
-// The operator's script as the scenario makes it, and its right-hand targets at time t.
+// The operator's script as the scenario hands it over, and its right-hand targets at time t.
 dv::Script drill_script() {
   const m::Scenario s = m::load_scenario(kScenario);
-  return dv::parse_script(m::drill_script_text(*s.drill), "drill.script");
+  return dv::parse_drill(m::drill_json(*s.drill));
 }
 
 JointVector right_targets(const dv::Script& script, double t) {

@@ -12,7 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "script.h"
+#include "co_simulation.h"
+#include "drill.h"
 #include "wiring.h"
 
 namespace lifeline::master {
@@ -107,9 +108,39 @@ class ScenarioTest : public ::testing::Test {
     return ScenarioError(Mark{}, "", "");
   }
 
+  // Loads `text`, plans it with the project's FMUs, hands the drill to its operator and
+  // initialises every component, which must fail with the scenario's error.
+  static ScenarioError initialisation_error_of(const std::string& text) {
+    const fs::path path = write(text);
+    try {
+      const Scenario s = load_scenario(path);
+      Plan plan = plan_scenario(s, LIFELINE_FMU_DIR);
+      attach_drill(plan, s, dir_ / "drill.json");
+      DrillErrors drill(s);
+      CoSimulation sim(s, plan, drill.watch(nullptr));
+      try {
+        sim.initialize();
+      } catch (...) {
+        drill.rethrow();
+      }
+    } catch (const ScenarioError& e) {
+      EXPECT_EQ(e.mark.file, path.string());
+      return e;
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "not a scenario error: " << e.what();
+      return ScenarioError(Mark{}, "", "");
+    }
+    ADD_FAILURE() << "initialised without an error:\n" << text;
+    return ScenarioError(Mark{}, "", "");
+  }
+
   static void expect_error(const std::string& text, int line, int column, const std::string& field,
                            const std::string& phrase) {
-    const ScenarioError e = error_of(text);
+    expect_place(error_of(text), line, column, field, phrase);
+  }
+
+  static void expect_place(const ScenarioError& e, int line, int column, const std::string& field,
+                           const std::string& phrase) {
     EXPECT_EQ(e.mark.line, line) << e.what();
     EXPECT_EQ(e.mark.column, column) << e.what();
     EXPECT_EQ(e.field, field) << e.what();
@@ -751,18 +782,47 @@ TEST_F(ScenarioTest, DrillEventIsEitherSetOrPress) {
                         "'move' (with 'to', optional 'over') or a gesture ('left' or 'right')");
 }
 
+// kDrill with the project's operator (the same lines and columns).
+std::string devices_drill() {
+  std::string text = kDrill;
+  const std::string op = "  operator: {fmu: operator}\n";
+  text.replace(text.find(op), op.size(), "  operator: {fmu: devices}\n");
+  return text;
+}
+
+#define EXPECT_INITIALISATION_ERROR(text, ...)                \
+  do {                                                        \
+    SCOPED_TRACE("here");                                     \
+    expect_place(initialisation_error_of(text), __VA_ARGS__); \
+  } while (0)
+
 TEST_F(ScenarioTest, AGestureTheOperatorCannotPlayPointsAtItsEvent) {
-  // The second gesture starts before the first has ended: the operator's parser says so, and
-  // the error points at the scenario's event, not at the generated script.
-  EXPECT_SCENARIO_ERROR(kDrill + "    - {at: 1, right: flip pwr_switch on}\n" +
-                            "    - {at: 1.5, right: press rtrn_button}\n",
-                        11, 24, "drill.script", "before");
-  EXPECT_SCENARIO_ERROR(kDrill + "    - {at: 1, right: wave hello}\n", 10, 22, "drill.script",
-                        "gesture");
+  // The file itself is fine: what only the operator knows, it finds in its initialisation.
+  const std::string drill = devices_drill();
+  ASSERT_NO_THROW(load_scenario(write(drill + "    - {at: 1, right: wave hello}\n")));
+  // The second gesture starts before the first has ended: the operator says so, and the error
+  // points at the scenario's event, not at what the operator was handed.
+  EXPECT_INITIALISATION_ERROR(drill + "    - {at: 1, right: flip pwr_switch on}\n" +
+                                  "    - {at: 1.5, right: press rtrn_button}\n",
+                              11, 24, "drill.script", "before");
+  EXPECT_INITIALISATION_ERROR(drill + "    - {at: 1, right: wave hello}\n", 10, 22, "drill.script",
+                              "gesture");
   // A head turn past half a revolution, likewise: the event's own line.
-  EXPECT_SCENARIO_ERROR(kDrill + "    - {at: 0.5, set: pwr_switch, to: 1}\n" +
-                            "    - {at: 1, move: head.pitch, to: 4, over: 1}\n",
-                        11, 7, "drill.script", "value 4 for head.pitch out of range [-pi, pi] rad");
+  EXPECT_INITIALISATION_ERROR(drill + "    - {at: 0.5, set: pwr_switch, to: 1}\n" +
+                                  "    - {at: 1, move: head.pitch, to: 4, over: 1}\n",
+                              11, 7, "drill.script",
+                              "value 4 for head.pitch out of range [-pi, pi] rad");
+}
+
+// An invalid gesture in block style: the message is the operator's, the place the YAML's.
+TEST_F(ScenarioTest, AnInvalidGestureIsReportedAtItsYamlLineThroughInitialisation) {
+  EXPECT_INITIALISATION_ERROR(devices_drill() +
+                                  "    - at: 0.5\n"                          // 10
+                                  "      set: pwr_switch\n"                  // 11
+                                  "      to: 1\n"                            // 12
+                                  "    - at: 2\n"                            // 13
+                                  "      left: flip pwr_switch sideways\n",  // 14
+                              14, 13, "drill.script", "expected 'on' or 'off', got 'sideways'");
 }
 
 TEST_F(ScenarioTest, DrillSetNeedsTo) {
@@ -875,21 +935,23 @@ TEST_F(ScenarioTest, DrillMoveErrors) {
   }
 }
 
-// The scenario's events as the devices script reads them: the same times, readings, values and
-// durations, and the hand targets the operator then plays.
-TEST_F(ScenarioTest, DrillRoundTripsIntoTheDevicesScript) {
+// The scenario's events as the operator gets them (its `drill` parameter, JSON) and plays them:
+// the same times, readings, values and durations, and the hand targets it then plays.
+TEST_F(ScenarioTest, DrillIsHandedToTheOperatorAsJson) {
   const Scenario s =
       load_scenario(write(kDrill + "    - {at: 0.5, set: pwr_switch, to: 1}\n"
                                    "    - {at: 1.0, move: 'right.qd[1]', to: 0.3, over: 0.5}\n"
                                    "    - {at: 1.0, move: 'right.qd[6]', to: -1.5708, over: 0.25}\n"
                                    "    - {at: 1.2, press: aah_button, for: 0.3}\n"
                                    "    - {at: 2, move: 'left.qd[10]', to: 1.1}\n"));
-  const std::string text = drill_script_text(*s.drill);
-  EXPECT_THAT(text, HasSubstr("\n1 right.qd[1] 0.3 over 0.5\n"));
-  EXPECT_THAT(text, HasSubstr("\n2 left.qd[10] 1.1 over 0\n"));
-  EXPECT_THAT(text, HasSubstr("\n1.2 aah_button 1 for 0.3\n"));
+  const std::string text = drill_json(*s.drill);
+  EXPECT_THAT(
+      text, HasSubstr("\n  {\"at\": 1, \"move\": \"right.qd[1]\", \"to\": 0.3, \"over\": 0.5},\n"));
+  EXPECT_THAT(text,
+              HasSubstr("\n  {\"at\": 2, \"move\": \"left.qd[10]\", \"to\": 1.1, \"over\": 0}\n"));
+  EXPECT_THAT(text, HasSubstr("\n  {\"at\": 1.2, \"press\": \"aah_button\", \"for\": 0.3},\n"));
   namespace dv = lifeline::devices;
-  const dv::Script script = dv::parse_script(text, "drill.script");
+  const dv::Script script = dv::parse_drill(text);
   ASSERT_EQ(script.events.size(), 2u);
   EXPECT_EQ(script.events[0].time, 0.5);
   EXPECT_EQ(script.events[0].reading, dv::Reading::pwr_switch);
@@ -913,6 +975,21 @@ TEST_F(ScenarioTest, DrillRoundTripsIntoTheDevicesScript) {
   EXPECT_NEAR(mid.qd_dot[1][0], (0.3 - 0.15) / 0.5, 1e-12);
   EXPECT_EQ(mid.qd[1][5], -1.5708);
   EXPECT_EQ(dv::evaluate_hands(script, 2.0).qd[0][9], 1.1);
+}
+
+// A gesture's words reach the operator as written, whatever characters they hold; an empty
+// drill is an empty array (the operator then plays nothing rather than its `source`).
+TEST_F(ScenarioTest, DrillJsonKeepsEveryCharacterOfAGesture) {
+  const Scenario s = load_scenario(
+      write(kDrill + "    - {at: 1, left: \"grasp \\\"joy\\\\stick\\\" \\t\\u00e9\"}\n"));
+  const std::vector<lifeline::devices::DrillEvent> events =
+      lifeline::devices::read_drill(drill_json(*s.drill));
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].action, lifeline::devices::DrillAction::gesture);
+  EXPECT_EQ(events[0].hand, lifeline::devices::Hand::left);
+  EXPECT_EQ(events[0].gesture, s.drill->script[0].gesture);
+  EXPECT_EQ(events[0].gesture, "grasp \"joy\\stick\" \t\u00e9");
+  EXPECT_EQ(drill_json(Drill{}), "[]\n");
 }
 
 // ---- Metrics and pass criteria ------------------------------------------------------------

@@ -1,4 +1,4 @@
-// devices: raw readings to the paper's coordinates and back (mapping.h), checked against poses
+// tracker: raw readings to the paper's coordinates and back (mapping.h), checked against poses
 // worked out by hand, the gimbal lock, random round trips, the glove's range against the hand
 // table's limits, and angle continuity along a stream.
 #include "mapping.h"
@@ -14,7 +14,7 @@
 
 #include <Eigen/Geometry>
 
-namespace dv = lifeline::devices;
+namespace tk = lifeline::tracker;
 namespace hd = lifeline::hand_dynamics;
 
 namespace {
@@ -71,7 +71,7 @@ double flex_upper(int j) {
 // ---- Hand poses worked out by hand -----------------------------------------------------------
 
 TEST(Figure2Mapping, MountIsFourCentimetresForwardFiveOffTheBackTiltedAboutY) {
-  const auto& m = dv::figure2_mapping();
+  const auto& m = tk::figure2_mapping();
   for (int side : {kLeft, kRight}) {
     EXPECT_DOUBLE_EQ(m.mount[side].translation[0], 0.04);
     EXPECT_DOUBLE_EQ(m.mount[side].translation[1], 0.0);
@@ -83,8 +83,8 @@ TEST(Figure2Mapping, MountIsFourCentimetresForwardFiveOffTheBackTiltedAboutY) {
 }
 
 TEST(Mirrored, IsTheMountSeenInTheXzMirror) {
-  const dv::ControllerMount right{{0.03, 0.02, -0.05}, quat(hand_rotation(0.4, -0.3, 0.2))};
-  const dv::ControllerMount left = dv::mirrored(right);
+  const tk::ControllerMount right{{0.03, 0.02, -0.05}, quat(hand_rotation(0.4, -0.3, 0.2))};
+  const tk::ControllerMount left = tk::mirrored(right);
   // M (R p + t) = (M R M)(M p) + M t for every point p of the controller.
   const Mat3 mirror = Eigen::Vector3d(1, -1, 1).asDiagonal();
   const Eigen::Vector3d p(0.01, -0.07, 0.02);
@@ -100,10 +100,10 @@ TEST(ToOperatorPose, HandTurnedQuarterAboutZ) {
   // r_h + Rz(90) (0.04, 0, -0.05) = r_h + (0, 0.04, -0.05) = (0.3, 0.14, 0).
   const double c45 = std::cos(kPi / 4), s45 = std::sin(kPi / 4);
   const double c10 = std::cos(kPi / 18), s10 = std::sin(kPi / 18);
-  dv::DeviceReadings d;
+  tk::DeviceReadings d;
   d.controller[kRight].position = {0.3, 0.14, 0.0};
   d.controller[kRight].orientation = {c45 * c10, -s45 * s10, c45 * s10, s45 * c10};
-  const dv::OperatorPose p = dv::to_operator_pose(d, dv::figure2_mapping());
+  const tk::OperatorPose p = tk::to_operator_pose(d, tk::figure2_mapping());
   const auto& q = p.qd[kRight];
   EXPECT_NEAR(q[0], 0.3, 1e-15);
   EXPECT_NEAR(q[1], 0.1, 1e-15);
@@ -116,38 +116,38 @@ TEST(ToOperatorPose, HandTurnedQuarterAboutZ) {
 TEST(ToOperatorPose, LeftHandLevelController) {
   // A level left hand at the origin: the controller, tilted 20 deg about y, sits at the mount's
   // offset; an identity controller instead means a hand pitched -20 deg about y.
-  const auto& m = dv::figure2_mapping();
-  dv::DeviceReadings d;
+  const auto& m = tk::figure2_mapping();
+  tk::DeviceReadings d;
   d.controller[kLeft].position = {0.04, 0.0, -0.05};
   d.controller[kLeft].orientation = about_y(kPi / 9);
-  dv::OperatorPose p = dv::to_operator_pose(d, m);
+  tk::OperatorPose p = tk::to_operator_pose(d, m);
   for (int i = 0; i < 6; ++i) EXPECT_NEAR(p.qd[kLeft][i], 0.0, 1e-15) << i;
 
   d.controller[kLeft].orientation = {1, 0, 0, 0};
-  p = dv::to_operator_pose(d, m);
+  p = tk::to_operator_pose(d, m);
   EXPECT_NEAR(p.qd[kLeft][3], 0.0, 1e-15);
   EXPECT_NEAR(p.qd[kLeft][4], 0.0, 1e-15);
   EXPECT_NEAR(p.qd[kLeft][5], -kPi / 9, 1e-15);
 }
 
 // The hand's rotation that the devices' readings imply (M1).
-Mat3 implied_hand_rotation(const dv::DeviceReadings& d, int side) {
-  const auto& m = dv::figure2_mapping();
+Mat3 implied_hand_rotation(const tk::DeviceReadings& d, int side) {
+  const auto& m = tk::figure2_mapping();
   return matrix(d.controller[side].orientation) * matrix(m.mount[side].rotation).transpose();
 }
 
-dv::DeviceReadings holding_hand(const Mat3& r_hand, int side) {
-  dv::DeviceReadings d;
+tk::DeviceReadings holding_hand(const Mat3& r_hand, int side) {
+  tk::DeviceReadings d;
   d.controller[side].orientation =
-      quat(r_hand * matrix(dv::figure2_mapping().mount[side].rotation));
+      quat(r_hand * matrix(tk::figure2_mapping().mount[side].rotation));
   return d;
 }
 
 TEST(ToOperatorPose, GimbalLockPutsTheTurnIntoTheta) {
   for (const double phi : {kPi / 2, -kPi / 2}) {
     const Mat3 r = hand_rotation(0.7, phi, 0.3);
-    const dv::DeviceReadings d = holding_hand(r, kRight);
-    const auto q = dv::to_operator_pose(d, dv::figure2_mapping()).qd[kRight];
+    const tk::DeviceReadings d = holding_hand(r, kRight);
+    const auto q = tk::to_operator_pose(d, tk::figure2_mapping()).qd[kRight];
     for (int i = 3; i < 6; ++i) ASSERT_TRUE(std::isfinite(q[i]));
     EXPECT_NEAR(q[4], phi, 1e-12);
     EXPECT_EQ(q[5], 0.0);
@@ -159,13 +159,13 @@ TEST(ToOperatorPose, GimbalLockPutsTheTurnIntoTheta) {
 }
 
 TEST(ToOperatorPose, GimbalLockKeepsThePreviousPsi) {
-  dv::OperatorPose previous;
+  tk::OperatorPose previous;
   previous.qd[kRight][3] = 0.6;
   previous.qd[kRight][4] = kPi / 2 - 0.01;
   previous.qd[kRight][5] = 0.25;
   const Mat3 r = hand_rotation(0.7, kPi / 2, 0.3);
-  const dv::DeviceReadings d = holding_hand(r, kRight);
-  const auto q = dv::to_operator_pose(d, dv::figure2_mapping(), &previous).qd[kRight];
+  const tk::DeviceReadings d = holding_hand(r, kRight);
+  const auto q = tk::to_operator_pose(d, tk::figure2_mapping(), &previous).qd[kRight];
   EXPECT_NEAR(q[5], 0.25, 1e-12);
   EXPECT_NEAR(q[3], 0.75, 1e-12);
   EXPECT_NEAR((hand_rotation(q[3], q[4], q[5]) - implied_hand_rotation(d, kRight)).norm(), 0.0,
@@ -174,8 +174,8 @@ TEST(ToOperatorPose, GimbalLockKeepsThePreviousPsi) {
 
 TEST(ToOperatorPose, NextToTheLockTheRotationIsStillReproduced) {
   for (const double off : {1e-5, 1e-8, 1e-10, 1e-13}) {
-    const dv::DeviceReadings d = holding_hand(hand_rotation(-2.0, kPi / 2 - off, 1.1), kRight);
-    const auto q = dv::to_operator_pose(d, dv::figure2_mapping()).qd[kRight];
+    const tk::DeviceReadings d = holding_hand(hand_rotation(-2.0, kPi / 2 - off, 1.1), kRight);
+    const auto q = tk::to_operator_pose(d, tk::figure2_mapping()).qd[kRight];
     EXPECT_NEAR((hand_rotation(q[3], q[4], q[5]) - implied_hand_rotation(d, kRight)).norm(), 0.0,
                 1e-12)
         << off;
@@ -185,32 +185,32 @@ TEST(ToOperatorPose, NextToTheLockTheRotationIsStillReproduced) {
 // ---- Fingers ---------------------------------------------------------------------------------
 
 TEST(ToOperatorPose, FlexSpansEachJointsLimits) {
-  const auto& m = dv::figure2_mapping();
-  dv::DeviceReadings d;
+  const auto& m = tk::figure2_mapping();
+  tk::DeviceReadings d;
   for (int side : {kLeft, kRight}) d.flex[side].fill(0.0);
-  dv::OperatorPose p = dv::to_operator_pose(d, m);
+  tk::OperatorPose p = tk::to_operator_pose(d, m);
   for (int side : {kLeft, kRight}) {
-    for (int j = 0; j < dv::kGloveJoints; ++j) EXPECT_EQ(p.qd[side][6 + j], flex_lower(j)) << j;
+    for (int j = 0; j < tk::kGloveJoints; ++j) EXPECT_EQ(p.qd[side][6 + j], flex_lower(j)) << j;
   }
   for (int side : {kLeft, kRight}) d.flex[side].fill(1.0);
-  p = dv::to_operator_pose(d, m);
+  p = tk::to_operator_pose(d, m);
   for (int side : {kLeft, kRight}) {
-    for (int j = 0; j < dv::kGloveJoints; ++j) EXPECT_EQ(p.qd[side][6 + j], flex_upper(j)) << j;
+    for (int j = 0; j < tk::kGloveJoints; ++j) EXPECT_EQ(p.qd[side][6 + j], flex_upper(j)) << j;
   }
   d.flex[kRight].fill(0.5);
-  p = dv::to_operator_pose(d, m);
-  for (int j = 0; j < dv::kGloveJoints; ++j) {
+  p = tk::to_operator_pose(d, m);
+  for (int j = 0; j < tk::kGloveJoints; ++j) {
     EXPECT_NEAR(p.qd[kRight][6 + j], 0.5 * (flex_lower(j) + flex_upper(j)), 1e-15) << j;
   }
 }
 
 TEST(ToOperatorPose, FlexOutsideTheGlovesRangeIsClipped) {
-  dv::DeviceReadings d;
+  tk::DeviceReadings d;
   d.flex[kLeft][0] = -0.3;
   d.flex[kLeft][1] = 1.7;
   d.flex[kLeft][2] = std::nan("");
   d.flex[kLeft][3] = std::numeric_limits<double>::infinity();
-  const auto q = dv::to_operator_pose(d, dv::figure2_mapping()).qd[kLeft];
+  const auto q = tk::to_operator_pose(d, tk::figure2_mapping()).qd[kLeft];
   EXPECT_EQ(q[6], flex_lower(0));
   EXPECT_EQ(q[7], flex_upper(1));
   EXPECT_EQ(q[8], flex_lower(2));
@@ -221,9 +221,9 @@ TEST(ToOperatorPose, FlexOutsideTheGlovesRangeIsClipped) {
 
 TEST(ToOperatorPose, HeadAnglesOfKnownQuaternions) {
   const auto head = [](const Quat& q) {
-    dv::DeviceReadings d;
+    tk::DeviceReadings d;
     d.headset = q;
-    return dv::to_operator_pose(d, dv::figure2_mapping()).head;
+    return tk::to_operator_pose(d, tk::figure2_mapping()).head;
   };
   const auto expect_head = [](const std::array<double, 3>& h, double yaw, double pitch,
                               double roll) {
@@ -245,9 +245,9 @@ TEST(ToOperatorPose, HeadAnglesOfKnownQuaternions) {
 
 TEST(ToOperatorPose, HeadAtPitchNinetyPutsTheTurnIntoYaw) {
   for (const double pitch : {kPi / 2, -kPi / 2}) {
-    dv::DeviceReadings d;
+    tk::DeviceReadings d;
     d.headset = quat(head_rotation(0.5, pitch, 0.2));
-    const auto h = dv::to_operator_pose(d, dv::figure2_mapping()).head;
+    const auto h = tk::to_operator_pose(d, tk::figure2_mapping()).head;
     EXPECT_NEAR(h[1], pitch, 1e-12);
     EXPECT_EQ(h[2], 0.0);
     // yaw - roll (pitch = 90 deg) or yaw + roll (pitch = -90 deg) is what is defined.
@@ -259,24 +259,24 @@ TEST(ToOperatorPose, HeadAtPitchNinetyPutsTheTurnIntoYaw) {
 // ---- Round trips -----------------------------------------------------------------------------
 
 TEST(RoundTrip, RandomPosesThroughTheDevicesAndBack) {
-  const auto& m = dv::figure2_mapping();
+  const auto& m = tk::figure2_mapping();
   std::mt19937_64 rng(20240501);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const auto uniform = [&](double lo, double hi) { return lo + (hi - lo) * unit(rng); };
   for (int n = 0; n < 2000; ++n) {
-    dv::OperatorPose p;
+    tk::OperatorPose p;
     for (int side : {kLeft, kRight}) {
       auto& q = p.qd[side];
       for (int i = 0; i < 3; ++i) q[i] = uniform(-0.6, 0.6);
       q[3] = uniform(-kPi, kPi);
       q[4] = uniform(-1.55, 1.55);
       q[5] = uniform(-kPi, kPi);
-      for (int j = 0; j < dv::kGloveJoints; ++j) q[6 + j] = uniform(flex_lower(j), flex_upper(j));
+      for (int j = 0; j < tk::kGloveJoints; ++j) q[6 + j] = uniform(flex_lower(j), flex_upper(j));
     }
     p.head = {uniform(-kPi, kPi), uniform(-1.55, 1.55), uniform(-kPi, kPi)};
 
-    const dv::DeviceReadings d = dv::to_device_readings(p, m);
-    const dv::OperatorPose back = dv::to_operator_pose(d, m);
+    const tk::DeviceReadings d = tk::to_device_readings(p, m);
+    const tk::OperatorPose back = tk::to_operator_pose(d, m);
     for (int side : {kLeft, kRight}) {
       for (int i = 0; i < 21; ++i) {
         const double diff = i >= 3 && i < 6 ? angle_difference(back.qd[side][i], p.qd[side][i])
@@ -292,7 +292,7 @@ TEST(RoundTrip, RandomPosesThroughTheDevicesAndBack) {
 }
 
 TEST(RoundTrip, RandomReadingsThroughTheCoordinatesAndBack) {
-  const auto& m = dv::figure2_mapping();
+  const auto& m = tk::figure2_mapping();
   std::mt19937_64 rng(7);
   std::normal_distribution<double> normal;
   std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -304,14 +304,14 @@ TEST(RoundTrip, RandomReadingsThroughTheCoordinatesAndBack) {
     return q;
   };
   for (int n = 0; n < 2000; ++n) {
-    dv::DeviceReadings d;
+    tk::DeviceReadings d;
     d.headset = random_rotation();
     for (int side : {kLeft, kRight}) {
       for (double& c : d.controller[side].position) c = normal(rng) * 0.3;
       d.controller[side].orientation = random_rotation();
       for (double& f : d.flex[side]) f = unit(rng);
     }
-    const dv::DeviceReadings back = dv::to_device_readings(dv::to_operator_pose(d, m), m);
+    const tk::DeviceReadings back = tk::to_device_readings(tk::to_operator_pose(d, m), m);
     for (int i = 0; i < 4; ++i) ASSERT_NEAR(back.headset[i], d.headset[i], 1e-12) << n;
     for (int side : {kLeft, kRight}) {
       for (int i = 0; i < 3; ++i) {
@@ -320,7 +320,7 @@ TEST(RoundTrip, RandomReadingsThroughTheCoordinatesAndBack) {
       for (int i = 0; i < 4; ++i) {
         ASSERT_NEAR(back.controller[side].orientation[i], d.controller[side].orientation[i], 1e-12);
       }
-      for (int j = 0; j < dv::kGloveJoints; ++j) {
+      for (int j = 0; j < tk::kGloveJoints; ++j) {
         ASSERT_NEAR(back.flex[side][j], d.flex[side][j], 1e-12);
       }
     }
@@ -330,13 +330,13 @@ TEST(RoundTrip, RandomReadingsThroughTheCoordinatesAndBack) {
 // ---- Continuity along a stream ---------------------------------------------------------------
 
 TEST(Continuity, HandTurningThroughPiIsUnwrapped) {
-  const auto& m = dv::figure2_mapping();
-  dv::OperatorPose previous;
+  const auto& m = tk::figure2_mapping();
+  tk::OperatorPose previous;
   bool first = true;
   for (int k = 0; k <= 400; ++k) {
     const double theta = -1.0 + 0.05 * k;  // from -1 to 19 rad: through pi several times
-    const dv::DeviceReadings d = holding_hand(hand_rotation(theta, 0.3, -0.2), kLeft);
-    const dv::OperatorPose p = dv::to_operator_pose(d, m, first ? nullptr : &previous);
+    const tk::DeviceReadings d = holding_hand(hand_rotation(theta, 0.3, -0.2), kLeft);
+    const tk::OperatorPose p = tk::to_operator_pose(d, m, first ? nullptr : &previous);
     ASSERT_NEAR(p.qd[kLeft][3], theta, 1e-12) << k;
     ASSERT_NEAR(p.qd[kLeft][4], 0.3, 1e-12) << k;
     ASSERT_NEAR(p.qd[kLeft][5], -0.2, 1e-12) << k;
@@ -344,18 +344,18 @@ TEST(Continuity, HandTurningThroughPiIsUnwrapped) {
     first = false;
   }
   // Without the previous pose the same rotation is the principal one.
-  const dv::DeviceReadings d = holding_hand(hand_rotation(19.0, 0.3, -0.2), kLeft);
-  EXPECT_NEAR(dv::to_operator_pose(d, m).qd[kLeft][3], 19.0 - 6 * kPi, 1e-12);
+  const tk::DeviceReadings d = holding_hand(hand_rotation(19.0, 0.3, -0.2), kLeft);
+  EXPECT_NEAR(tk::to_operator_pose(d, m).qd[kLeft][3], 19.0 - 6 * kPi, 1e-12);
 }
 
 TEST(Continuity, HeadYawingRoundAndRound) {
-  const auto& m = dv::figure2_mapping();
-  dv::OperatorPose previous;
+  const auto& m = tk::figure2_mapping();
+  tk::OperatorPose previous;
   for (int k = 0; k <= 300; ++k) {
     const double yaw = -0.07 * k;
-    dv::DeviceReadings d;
+    tk::DeviceReadings d;
     d.headset = quat(head_rotation(yaw, -0.4, 0.1));
-    const dv::OperatorPose p = dv::to_operator_pose(d, m, k == 0 ? nullptr : &previous);
+    const tk::OperatorPose p = tk::to_operator_pose(d, m, k == 0 ? nullptr : &previous);
     ASSERT_NEAR(p.head[0], yaw, 1e-12) << k;
     ASSERT_NEAR(p.head[1], -0.4, 1e-12) << k;
     ASSERT_NEAR(p.head[2], 0.1, 1e-12) << k;
@@ -366,12 +366,12 @@ TEST(Continuity, HeadYawingRoundAndRound) {
 TEST(Continuity, HandFlippingThroughTheGimbalLockGoesOnInPhi) {
   // phi from 0 to 3 rad, through 90 deg: the principal branch would flip theta and psi by pi
   // there; the stream goes on along phi instead, every sample the input rotation.
-  const auto& m = dv::figure2_mapping();
-  dv::OperatorPose previous;
+  const auto& m = tk::figure2_mapping();
+  tk::OperatorPose previous;
   for (int k = 0; k <= 60; ++k) {
     const double phi = 0.05 * k;
-    const dv::DeviceReadings d = holding_hand(hand_rotation(0.2, phi, 0.1), kRight);
-    const dv::OperatorPose p = dv::to_operator_pose(d, m, k == 0 ? nullptr : &previous);
+    const tk::DeviceReadings d = holding_hand(hand_rotation(0.2, phi, 0.1), kRight);
+    const tk::OperatorPose p = tk::to_operator_pose(d, m, k == 0 ? nullptr : &previous);
     const auto& q = p.qd[kRight];
     ASSERT_NEAR((hand_rotation(q[3], q[4], q[5]) - implied_hand_rotation(d, kRight)).norm(), 0.0,
                 1e-12)
@@ -386,13 +386,13 @@ TEST(Continuity, HandFlippingThroughTheGimbalLockGoesOnInPhi) {
 // ---- Per-step cost ---------------------------------------------------------------------------
 
 TEST(Mapping, AllocatesNothing) {
-  const auto& m = dv::figure2_mapping();
-  dv::DeviceReadings d = holding_hand(hand_rotation(0.3, 0.2, 0.1), kRight);
-  dv::OperatorPose p = dv::to_operator_pose(d, m);
+  const auto& m = tk::figure2_mapping();
+  tk::DeviceReadings d = holding_hand(hand_rotation(0.3, 0.2, 0.1), kRight);
+  tk::OperatorPose p = tk::to_operator_pose(d, m);
   const long before = lifeline::testing::allocation_count();
   for (int k = 0; k < 1000; ++k) {
-    p = dv::to_operator_pose(d, m, &p);
-    d = dv::to_device_readings(p, m);
+    p = tk::to_operator_pose(d, m, &p);
+    d = tk::to_device_readings(p, m);
   }
   EXPECT_EQ(lifeline::testing::allocation_count(), before);
 }

@@ -1,4 +1,4 @@
-// devices: recorded traces (trace.h): both column sets in any order, interpolation against the
+// tracker: recorded traces (trace.h): both column sets in any order, interpolation against the
 // formula, the writer-reader round trip bit for bit, every malformed-file message with its
 // line, and no allocation on the per-step paths.
 #include "trace.h"
@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-namespace dv = lifeline::devices;
+namespace tk = lifeline::tracker;
 using ::testing::HasSubstr;
 
 namespace {
@@ -46,7 +46,7 @@ double value(int k, int s) {
 // Rows of the coordinates set with times `times`, in the column order `order` (indices into
 // the canonical names).
 std::string coordinates_csv(const std::vector<double>& times, const std::vector<int>& order) {
-  const auto& names = dv::trace_column_names(dv::TraceColumns::coordinates);
+  const auto& names = tk::trace_column_names(tk::TraceColumns::coordinates);
   std::vector<std::string> header;
   for (int s : order) header.push_back(names[s]);
   std::string text = join(header);
@@ -58,14 +58,14 @@ std::string coordinates_csv(const std::vector<double>& times, const std::vector<
   return text;
 }
 
-std::vector<int> canonical_order(dv::TraceColumns set) {
-  std::vector<int> order(dv::trace_column_names(set).size());
+std::vector<int> canonical_order(tk::TraceColumns set) {
+  std::vector<int> order(tk::trace_column_names(set).size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
   return order;
 }
 
 // Coordinate slot s of a pose (1..42 the hands, 43..45 the head).
-double slot_of(const dv::OperatorPose& p, int s) {
+double slot_of(const tk::OperatorPose& p, int s) {
   if (s <= 21) return p.qd[kLeft][s - 1];
   if (s <= 42) return p.qd[kRight][s - 22];
   return p.head[s - 43];
@@ -73,8 +73,8 @@ double slot_of(const dv::OperatorPose& p, int s) {
 
 std::string error_of(const std::string& text, const std::string& source = "trace.csv") {
   try {
-    dv::Trace::parse(text, source, dv::figure2_mapping());
-  } catch (const dv::TraceError& e) {
+    tk::Trace::parse(text, source, tk::figure2_mapping());
+  } catch (const tk::TraceError& e) {
     return e.what();
   }
   return "parsed";
@@ -83,7 +83,7 @@ std::string error_of(const std::string& text, const std::string& source = "trace
 // ---- Column sets -----------------------------------------------------------------------------
 
 TEST(TraceColumns, TheTwoSets) {
-  const auto& c = dv::trace_column_names(dv::TraceColumns::coordinates);
+  const auto& c = tk::trace_column_names(tk::TraceColumns::coordinates);
   ASSERT_EQ(c.size(), 46u);
   EXPECT_EQ(c[0], "time");
   EXPECT_EQ(c[1], "left.qd[1]");
@@ -91,7 +91,7 @@ TEST(TraceColumns, TheTwoSets) {
   EXPECT_EQ(c[22], "right.qd[1]");
   EXPECT_EQ(c[43], "head.yaw");
   EXPECT_EQ(c[45], "head.roll");
-  const auto& d = dv::trace_column_names(dv::TraceColumns::devices);
+  const auto& d = tk::trace_column_names(tk::TraceColumns::devices);
   ASSERT_EQ(d.size(), 49u);
   EXPECT_EQ(d[1], "head.qw");
   EXPECT_EQ(d[5], "left.pos.x");
@@ -104,12 +104,12 @@ TEST(TraceColumns, TheTwoSets) {
 
 TEST(TraceParse, CoordinatesInAnyColumnOrder) {
   const std::vector<double> times{0.0, 0.5, 1.5};
-  std::vector<int> order = canonical_order(dv::TraceColumns::coordinates);
+  std::vector<int> order = canonical_order(tk::TraceColumns::coordinates);
   std::mt19937 rng(3);
   std::shuffle(order.begin(), order.end(), rng);
-  const dv::Trace trace =
-      dv::Trace::parse(coordinates_csv(times, order), "t", dv::figure2_mapping());
-  EXPECT_EQ(trace.columns(), dv::TraceColumns::coordinates);
+  const tk::Trace trace =
+      tk::Trace::parse(coordinates_csv(times, order), "t", tk::figure2_mapping());
+  EXPECT_EQ(trace.columns(), tk::TraceColumns::coordinates);
   ASSERT_EQ(trace.size(), 3u);
   EXPECT_EQ(trace.start(), 0.0);
   EXPECT_EQ(trace.end(), 1.5);
@@ -120,7 +120,7 @@ TEST(TraceParse, CoordinatesInAnyColumnOrder) {
 }
 
 TEST(TraceParse, CommentsBlankLinesSpacesAndCrlf) {
-  std::string text = coordinates_csv({0.0, 1.0}, canonical_order(dv::TraceColumns::coordinates));
+  std::string text = coordinates_csv({0.0, 1.0}, canonical_order(tk::TraceColumns::coordinates));
   std::string decorated = "# recorded by hand\n\n   \n";
   std::size_t start = 0;
   for (std::size_t nl; (nl = text.find('\n', start)) != std::string::npos; start = nl + 1) {
@@ -129,16 +129,16 @@ TEST(TraceParse, CommentsBlankLinesSpacesAndCrlf) {
       line += c == ',' ? std::string(" ,\t") : std::string(1, c);
     decorated += "  " + line + " \r\n  # between rows\r\n\r\n";
   }
-  const dv::Trace trace = dv::Trace::parse(decorated, "t", dv::figure2_mapping());
+  const tk::Trace trace = tk::Trace::parse(decorated, "t", tk::figure2_mapping());
   ASSERT_EQ(trace.size(), 2u);
   EXPECT_EQ(slot_of(trace.poses()[1], 7), value(1, 7));
   // No final newline.
-  EXPECT_EQ(dv::Trace::parse(text.substr(0, text.size() - 1), "t", dv::figure2_mapping()).size(),
+  EXPECT_EQ(tk::Trace::parse(text.substr(0, text.size() - 1), "t", tk::figure2_mapping()).size(),
             2u);
 }
 
 // Device readings of a pose, as one row of the devices set in column order `order`.
-std::string devices_row(double t, const dv::DeviceReadings& d, const std::vector<int>& order) {
+std::string devices_row(double t, const tk::DeviceReadings& d, const std::vector<int>& order) {
   std::vector<double> slots{t};
   for (double v : d.headset) slots.push_back(v);
   for (int side : {kLeft, kRight}) {
@@ -153,34 +153,34 @@ std::string devices_row(double t, const dv::DeviceReadings& d, const std::vector
 
 std::string devices_header(const std::vector<int>& order) {
   std::vector<std::string> header;
-  for (int s : order) header.push_back(dv::trace_column_names(dv::TraceColumns::devices)[s]);
+  for (int s : order) header.push_back(tk::trace_column_names(tk::TraceColumns::devices)[s]);
   return join(header);
 }
 
 TEST(TraceParse, DevicesAreMappedToCoordinatesWithContinuity) {
   // The right hand turns steadily about z through theta = pi and on; the head yaws the other
   // way. The devices' quaternions wrap, the trace's angles must not.
-  const auto& m = dv::figure2_mapping();
-  std::vector<int> order = canonical_order(dv::TraceColumns::devices);
+  const auto& m = tk::figure2_mapping();
+  std::vector<int> order = canonical_order(tk::TraceColumns::devices);
   std::reverse(order.begin(), order.end());
   std::string text = "# a devices trace\n" + devices_header(order);
-  std::vector<dv::OperatorPose> expected;
+  std::vector<tk::OperatorPose> expected;
   for (int k = 0; k < 80; ++k) {
-    dv::OperatorPose p;
+    tk::OperatorPose p;
     p.qd[kLeft] = {0.2, -0.2, 0.05, 0.1, 0.2, 0.3};
     p.qd[kRight] = {0.3, 0.2, 0.0, 2.0 + 0.1 * k, -0.3, 0.2};
     for (int side : {kLeft, kRight}) {
-      for (int j = 0; j < dv::kGloveJoints; ++j) {
+      for (int j = 0; j < tk::kGloveJoints; ++j) {
         p.qd[side][6 + j] =
             m.flex_lower[j] + 0.01 * (j + k % 10) * (m.flex_upper[j] - m.flex_lower[j]);
       }
     }
     p.head = {-0.08 * k, 0.2, -0.1};
     expected.push_back(p);
-    text += devices_row(0.01 * k, dv::to_device_readings(p, m), order);
+    text += devices_row(0.01 * k, tk::to_device_readings(p, m), order);
   }
-  const dv::Trace trace = dv::Trace::parse(text, "devices.csv", m);
-  EXPECT_EQ(trace.columns(), dv::TraceColumns::devices);
+  const tk::Trace trace = tk::Trace::parse(text, "devices.csv", m);
+  EXPECT_EQ(trace.columns(), tk::TraceColumns::devices);
   ASSERT_EQ(trace.size(), expected.size());
   for (std::size_t k = 0; k < expected.size(); ++k) {
     EXPECT_DOUBLE_EQ(trace.times()[k], 0.01 * static_cast<double>(k));
@@ -196,10 +196,10 @@ TEST(TraceParse, DevicesAreMappedToCoordinatesWithContinuity) {
 class TraceEvaluate : public ::testing::Test {
  protected:
   const std::vector<double> times_{0.0, 0.5, 1.5, 1.75};
-  const dv::Trace trace_ =
-      dv::Trace::parse(coordinates_csv(times_, canonical_order(dv::TraceColumns::coordinates)), "t",
-                       dv::figure2_mapping());
-  dv::OperatorPose pose_;
+  const tk::Trace trace_ =
+      tk::Trace::parse(coordinates_csv(times_, canonical_order(tk::TraceColumns::coordinates)), "t",
+                       tk::figure2_mapping());
+  tk::OperatorPose pose_;
   Rates rates_;
 
   void expect_sample(int k, double rate_scale) const {
@@ -262,10 +262,10 @@ TEST_F(TraceEvaluate, AllocatesNothing) {
 }
 
 TEST(TraceEvaluateOne, ASingleSampleIsConstant) {
-  const dv::Trace trace =
-      dv::Trace::parse(coordinates_csv({2.0}, canonical_order(dv::TraceColumns::coordinates)), "t",
-                       dv::figure2_mapping());
-  dv::OperatorPose pose;
+  const tk::Trace trace =
+      tk::Trace::parse(coordinates_csv({2.0}, canonical_order(tk::TraceColumns::coordinates)), "t",
+                       tk::figure2_mapping());
+  tk::OperatorPose pose;
   Rates rates;
   for (const double t : {0.0, 2.0, 5.0}) {
     trace.evaluate(t, pose, rates);
@@ -278,9 +278,9 @@ TEST(TraceEvaluateOne, ASingleSampleIsConstant) {
 
 class TraceWriterTest : public lifeline::testing::ScratchDirTest {};
 
-dv::OperatorPose random_pose(std::mt19937_64& rng) {
+tk::OperatorPose random_pose(std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(-4.0, 4.0);
-  dv::OperatorPose p;
+  tk::OperatorPose p;
   for (auto& q : p.qd) {
     for (double& v : q) v = u(rng);
   }
@@ -295,7 +295,7 @@ bool same_bits(double a, double b) {
 TEST_F(TraceWriterTest, ReadsBackBitForBit) {
   std::mt19937_64 rng(11);
   std::vector<double> times;
-  std::vector<dv::OperatorPose> poses;
+  std::vector<tk::OperatorPose> poses;
   double t = -0.3;
   for (int k = 0; k < 200; ++k) {
     t += 1.0 / 90.0 + 1e-9 * static_cast<double>(rng() % 1000);
@@ -310,11 +310,11 @@ TEST_F(TraceWriterTest, ReadsBackBitForBit) {
   poses[3].qd[kLeft][4] = -0.0;
   const std::string path = (dir_ / "recorded.csv").string();
   {
-    dv::TraceWriter writer(path);
+    tk::TraceWriter writer(path);
     for (std::size_t k = 0; k < times.size(); ++k) writer.write(times[k], poses[k]);
     EXPECT_EQ(writer.rows(), times.size());
   }
-  const dv::Trace trace = dv::Trace::load(path, dv::figure2_mapping());
+  const tk::Trace trace = tk::Trace::load(path, tk::figure2_mapping());
   ASSERT_EQ(trace.size(), times.size());
   for (std::size_t k = 0; k < times.size(); ++k) {
     ASSERT_TRUE(same_bits(trace.times()[k], times[k])) << k;
@@ -328,18 +328,18 @@ TEST_F(TraceWriterTest, ReadsBackBitForBit) {
 
 TEST_F(TraceWriterTest, EveryRowIsOnDiskAtOnce) {
   const std::string path = (dir_ / "live.csv").string();
-  dv::TraceWriter writer(path);
+  tk::TraceWriter writer(path);
   std::mt19937_64 rng(5);
   writer.write(0.0, random_pose(rng));
   writer.write(0.1, random_pose(rng));
   // Read while the writer is still open, as after a crash.
-  EXPECT_EQ(dv::Trace::load(path, dv::figure2_mapping()).size(), 2u);
+  EXPECT_EQ(tk::Trace::load(path, tk::figure2_mapping()).size(), 2u);
 }
 
 TEST_F(TraceWriterTest, WriteAllocatesNothing) {
-  dv::TraceWriter writer((dir_ / "a.csv").string());
+  tk::TraceWriter writer((dir_ / "a.csv").string());
   std::mt19937_64 rng(9);
-  const dv::OperatorPose p = random_pose(rng);
+  const tk::OperatorPose p = random_pose(rng);
   writer.write(0.0, p);
   const long before = lifeline::testing::allocation_count();
   for (int k = 1; k <= 200; ++k) writer.write(0.01 * k, p);
@@ -347,13 +347,13 @@ TEST_F(TraceWriterTest, WriteAllocatesNothing) {
 }
 
 TEST_F(TraceWriterTest, RefusesWhatCouldNotBeReadBack) {
-  dv::TraceWriter writer((dir_ / "b.csv").string());
-  const dv::OperatorPose p;
+  tk::TraceWriter writer((dir_ / "b.csv").string());
+  const tk::OperatorPose p;
   writer.write(1.0, p);
   EXPECT_THROW(writer.write(1.0, p), std::invalid_argument);
   EXPECT_THROW(writer.write(0.5, p), std::invalid_argument);
   EXPECT_THROW(writer.write(std::nan(""), p), std::invalid_argument);
-  dv::OperatorPose bad;
+  tk::OperatorPose bad;
   bad.head[1] = std::numeric_limits<double>::infinity();
   EXPECT_THROW(writer.write(2.0, bad), std::invalid_argument);
   writer.write(2.0, p);
@@ -363,7 +363,7 @@ TEST_F(TraceWriterTest, RefusesWhatCouldNotBeReadBack) {
 TEST_F(TraceWriterTest, UnopenableFileIsNamed) {
   const std::string path = (dir_ / "no" / "such" / "dir.csv").string();
   try {
-    dv::TraceWriter writer(path);
+    tk::TraceWriter writer(path);
     FAIL() << "opened " << path;
   } catch (const std::runtime_error& e) {
     EXPECT_THAT(e.what(), HasSubstr(path));
@@ -377,8 +377,8 @@ class TraceLoadTest : public lifeline::testing::ScratchDirTest {};
 
 std::string load_error(const std::string& path) {
   try {
-    dv::Trace::load(path, dv::figure2_mapping());
-  } catch (const dv::TraceError& e) {
+    tk::Trace::load(path, tk::figure2_mapping());
+  } catch (const tk::TraceError& e) {
     return e.what();
   }
   return "loaded";
@@ -393,7 +393,7 @@ TEST_F(TraceLoadTest, UnreadableFiles) {
 }
 
 const std::string& header() {
-  static const std::string h = join(dv::trace_column_names(dv::TraceColumns::coordinates));
+  static const std::string h = join(tk::trace_column_names(tk::TraceColumns::coordinates));
   return h;
 }
 
@@ -414,7 +414,7 @@ TEST(TraceErrors, EmptyAndHeaderless) {
 }
 
 TEST(TraceErrors, HeaderColumns) {
-  const auto& names = dv::trace_column_names(dv::TraceColumns::coordinates);
+  const auto& names = tk::trace_column_names(tk::TraceColumns::coordinates);
   std::vector<std::string> cells = names;
   cells[5] = "left.qd[22]";
   EXPECT_EQ(error_of("# c\n" + join(cells) + row(0)), "trace.csv:2: unknown column 'left.qd[22]'");
@@ -437,7 +437,7 @@ TEST(TraceErrors, HeaderColumns) {
   cells[44] = "head.qw";
   EXPECT_EQ(error_of(join(cells) + row(0)), "trace.csv:1: unknown column 'head.qw'");
   // Nor the other way round.
-  std::vector<std::string> devices = dv::trace_column_names(dv::TraceColumns::devices);
+  std::vector<std::string> devices = tk::trace_column_names(tk::TraceColumns::devices);
   devices[3] = "head.yaw";
   EXPECT_EQ(error_of(join(devices)), "trace.csv:1: unknown column 'head.yaw'");
   // A trailing comma makes an empty name.
@@ -495,11 +495,11 @@ TEST(TraceErrors, NoDataRows) {
 }
 
 TEST(TraceErrors, QuaternionNorm) {
-  const auto& m = dv::figure2_mapping();
-  const std::vector<int> order = canonical_order(dv::TraceColumns::devices);
-  const dv::DeviceReadings good = dv::to_device_readings(dv::OperatorPose{}, m);
+  const auto& m = tk::figure2_mapping();
+  const std::vector<int> order = canonical_order(tk::TraceColumns::devices);
+  const tk::DeviceReadings good = tk::to_device_readings(tk::OperatorPose{}, m);
   const auto scaled = [&](int which, double factor) {  // 0 head, 1 left, 2 right
-    dv::DeviceReadings d = good;
+    tk::DeviceReadings d = good;
     auto& q = which == 0 ? d.headset : d.controller[which - 1].orientation;
     for (double& c : q) c *= factor;
     return devices_row(1.0, d, order);
@@ -516,8 +516,8 @@ TEST(TraceErrors, QuaternionNorm) {
 }
 
 TEST(TraceErrors, DevicesCellsNameTheirColumn) {
-  const std::vector<int> order = canonical_order(dv::TraceColumns::devices);
-  std::string r = devices_row(0.0, dv::DeviceReadings{}, order);
+  const std::vector<int> order = canonical_order(tk::TraceColumns::devices);
+  std::string r = devices_row(0.0, tk::DeviceReadings{}, order);
   // Cell 13 (0-based 12) is left.flex[1].
   std::size_t pos = 0;
   for (int i = 0; i < 12; ++i) pos = r.find(',', pos) + 1;
@@ -528,9 +528,9 @@ TEST(TraceErrors, DevicesCellsNameTheirColumn) {
 
 TEST(TraceErrors, ErrorCarriesFileAndLine) {
   try {
-    dv::Trace::parse(header() + row(0) + row(0), "drill/trace.csv", dv::figure2_mapping());
+    tk::Trace::parse(header() + row(0) + row(0), "drill/trace.csv", tk::figure2_mapping());
     FAIL();
-  } catch (const dv::TraceError& e) {
+  } catch (const tk::TraceError& e) {
     EXPECT_EQ(e.file, "drill/trace.csv");
     EXPECT_EQ(e.line, 3);
     EXPECT_THAT(e.what(), HasSubstr("drill/trace.csv:3: "));
