@@ -16,8 +16,7 @@ add_subdirectory(dds)
 # Scenario files.
 add_library(lifeline_scenario STATIC scenario.cpp)
 target_include_directories(lifeline_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-# The drill's script is checked by the operator's own parser (components/devices/script.h).
-target_link_libraries(lifeline_scenario PRIVATE yaml-cpp devices_model lifeline_warnings)
+target_link_libraries(lifeline_scenario PRIVATE yaml-cpp lifeline_warnings)
 
 # Plots as SVG text (presentation only: no simulation in it).
 add_library(lifeline_plot STATIC plot.cpp)

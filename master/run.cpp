@@ -87,11 +87,17 @@ void place_components(Run& run) {
 // Everything before the first step; false (the error logged) when something is invalid.
 bool set_up(Run& run) {
   try {
-    run.plan = prepare_plan(run.scenario, run.dir / "drill.script");
+    run.plan = prepare_plan(run.scenario, run.dir / "drill.json");
     run.comparisons = plan_comparisons(run.scenario, *run.plan);
-    run.sim = std::make_unique<CoSimulation>(run.scenario, *run.plan, fmu_log_sink(run.log));
+    DrillErrors drill_errors(run.scenario);
+    run.sim = std::make_unique<CoSimulation>(run.scenario, *run.plan,
+                                             drill_errors.watch(fmu_log_sink(run.log)));
     place_components(run);
-    run.sim->initialize();
+    try {
+      run.sim->initialize();
+    } catch (...) {
+      drill_errors.rethrow();  // a drill event the operator cannot play, at its place
+    }
   } catch (const std::exception& e) {
     run.log->error("{}", e.what());
     if (run.cluster && run.nodes && run.cluster->lost_node() >= 0)
@@ -224,10 +230,10 @@ FmuLogSink fmu_log_sink(std::shared_ptr<spdlog::logger> log) {
   };
 }
 
-Plan prepare_plan(const Scenario& scenario, const std::filesystem::path& script_file) {
+Plan prepare_plan(const Scenario& scenario, const std::filesystem::path& drill_file) {
   Plan plan = plan_scenario(scenario, builtin_fmu_dir());
-  attach_drill(plan, scenario, script_file);
-  place_outputs(plan, script_file.parent_path());
+  attach_drill(plan, scenario, drill_file);
+  place_outputs(plan, drill_file.parent_path());
   return plan;
 }
 

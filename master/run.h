@@ -57,8 +57,8 @@ std::shared_ptr<spdlog::logger> make_run_log(const std::filesystem::path& file,
 // FMU log messages into the run's log, at the level their status implies.
 FmuLogSink fmu_log_sink(std::shared_ptr<spdlog::logger> log);
 
-// Load FMUs, check the scenario against them, attach the drill script, and put relative
-// `output` parameters in the run folder (the folder of script_file).
-Plan prepare_plan(const Scenario& scenario, const std::filesystem::path& script_file);
+// Load FMUs, check the scenario against them, hand the operator its drill (recorded in
+// drill_file), and put relative `output` parameters in the run folder (drill_file's folder).
+Plan prepare_plan(const Scenario& scenario, const std::filesystem::path& drill_file);
 
 }  // namespace lifeline::master

@@ -1,6 +1,6 @@
 add_executable(lifeline main.cpp run.cpp check.cpp describe.cpp simulate.cpp node.cpp stream.cpp)
 target_link_libraries(lifeline PRIVATE lifeline_master lifeline_dds lifeline_fmu_import CLI11::CLI11
-                      devices_model spdlog::spdlog fmt::fmt lifeline_warnings)
+                      lifeline_tracker spdlog::spdlog fmt::fmt lifeline_warnings)
 # The project's FMUs are part of what `lifeline run` needs; `describe --markdown` documents them
 # in this order (docs/interfaces.md).
 set(project_fmus body_dynamics body_reference panel_logic hand_dynamics devices camera_rig
