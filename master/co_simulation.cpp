@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "cluster.h"
+#include "seconds.h"
 
 namespace lifeline::master {
 
@@ -21,9 +22,7 @@ double now_s() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-double seconds(std::int64_t ns) {
-  return static_cast<double>(ns) / 1e9;
-}
+using common::seconds;
 
 bool is_boolean(const ScalarVariable& v) {
   return v.type == VarType::boolean;

@@ -9,6 +9,8 @@
 #include <sstream>
 #include <utility>
 
+#include "xml_text.h"
+
 namespace lifeline::master {
 
 namespace {
@@ -337,28 +339,7 @@ std::string DivergenceStudy::report(const RunSummary& summary) const {
 
 namespace {
 
-std::string xml_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
+using common::xml_escape;
 
 std::string num(double v) {
   char buf[32];

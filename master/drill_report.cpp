@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <sstream>
 
+#include "seconds.h"
+
 namespace lifeline::master {
 
 DrillScore::DrillScore(const Scenario& scenario, const Plan& plan, const CoSimulation& sim)
@@ -68,8 +70,7 @@ std::vector<MetricValue> DrillScore::metrics() const {
   for (const auto& t : trackers_) {
     MetricValue v{t.spec->name, t.spec->unit, std::nullopt};
     if (t.spec->kind == MetricKind::settle) {
-      if (t.settled)
-        v.value = static_cast<double>(t.settled_since_ns - scenario_.time.start_ns) / 1e9;
+      if (t.settled) v.value = common::seconds(t.settled_since_ns - scenario_.time.start_ns);
     } else if (t.has_value) {
       v.value = t.value;
     }

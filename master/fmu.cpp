@@ -19,17 +19,13 @@
 #include <fstream>
 #include <iterator>
 
+#include "number_text.h"
+
 namespace fs = std::filesystem;
 
 namespace lifeline::master {
 
 namespace {
-
-std::string shortest(double d) {
-  char buf[32];
-  auto r = std::to_chars(buf, buf + sizeof buf, d);
-  return std::string(buf, r.ptr);
-}
 
 std::string status_name(fmi2Status s) {
   switch (s) {
@@ -499,7 +495,7 @@ void FmuInstance::fail_values(const char* call, char type, const fmi2ValueRefere
     args += '=';
     switch (type) {
       case 'r':
-        args += shortest(static_cast<const double*>(values)[i]);
+        args += common::number_text(static_cast<const double*>(values)[i]);
         break;
       case 'i':
         args += std::to_string(static_cast<const int*>(values)[i]);
@@ -531,9 +527,9 @@ void FmuInstance::setup_experiment(double start, std::optional<double> stop,
       fmu_->api().fmi2SetupExperiment(component_, tol ? fmi2True : fmi2False, tol.value_or(0.0),
                                       start, stop ? fmi2True : fmi2False, stop.value_or(0.0));
   if (!ok(s))
-    fail("fmi2SetupExperiment(start=" + shortest(start) +
-             (stop ? ", stop=" + shortest(*stop) : std::string()) +
-             (tol ? ", tolerance=" + shortest(*tol) : std::string()) + ")",
+    fail("fmi2SetupExperiment(start=" + common::number_text(start) +
+             (stop ? ", stop=" + common::number_text(*stop) : std::string()) +
+             (tol ? ", tolerance=" + common::number_text(*tol) : std::string()) + ")",
          s);
 }
 
@@ -557,7 +553,7 @@ fmi2Status FmuInstance::do_step(double t, double h) {
     if (s > worst_) worst_ = s;
     return s;
   }
-  fail("fmi2DoStep(t=" + shortest(t) + ", h=" + shortest(h) + ")", s);
+  fail("fmi2DoStep(t=" + common::number_text(t) + ", h=" + common::number_text(h) + ")", s);
 }
 
 void FmuInstance::terminate() {

@@ -8,36 +8,15 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "seconds.h"
+
 namespace lifeline::master {
 
 namespace {
 
 // Longest texts: a double is at most 24 characters ("-2.2250738585072014e-308"), a time
-// 21 ("-9.223372036854775808"); a separator or newline follows each.
+// 21 ("-9223372036.854775808"); a separator or newline follows each.
 constexpr std::size_t kMaxNumber = 32;
-
-// Writes the exact decimal seconds of ns into [out, end); returns the new end, or nullptr if
-// it does not fit.
-char* write_time(char* out, char* end, std::int64_t ns) {
-  std::uint64_t mag = ns < 0 ? 0 - static_cast<std::uint64_t>(ns) : static_cast<std::uint64_t>(ns);
-  if (ns < 0) {
-    if (out == end) return nullptr;
-    *out++ = '-';
-  }
-  auto r = std::to_chars(out, end, mag / 1000000000u);
-  if (r.ec != std::errc()) return nullptr;
-  out = r.ptr;
-  std::uint64_t frac = mag % 1000000000u;
-  if (frac == 0) return out;
-  char digits[9];
-  for (int i = 8; i >= 0; --i, frac /= 10) digits[i] = static_cast<char>('0' + frac % 10);
-  int n = 9;
-  while (digits[n - 1] == '0') --n;
-  if (end - out < n + 1) return nullptr;
-  *out++ = '.';
-  std::memcpy(out, digits, static_cast<std::size_t>(n));
-  return out + n;
-}
 
 // A CSV field, quoted (with doubled quotes) only if it needs to be.
 std::string csv_field(const std::string& s) {
@@ -53,12 +32,6 @@ std::string csv_field(const std::string& s) {
 }
 
 }  // namespace
-
-std::string format_time_ns(std::int64_t ns) {
-  char buf[kMaxNumber];
-  char* end = write_time(buf, buf + sizeof buf, ns);
-  return std::string(buf, end);
-}
 
 ResultWriter::ResultWriter(const std::filesystem::path& file,
                            const std::vector<std::string>& columns)
@@ -89,7 +62,7 @@ void ResultWriter::write_row(std::int64_t time_ns, const double* values, std::si
                                 " values for " + std::to_string(columns_) + " columns");
   char* out = line_.data();
   char* const end = out + line_.size() - 1;  // room for the newline
-  out = write_time(out, end, time_ns);
+  out = common::write_seconds(out, end, time_ns);
   for (std::size_t i = 0; i < n && out; ++i) {
     if (out == end) {
       out = nullptr;

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "seconds.h"
+
 namespace lifeline::master {
 
 class ResultWriter {
@@ -31,7 +33,7 @@ class ResultWriter {
   std::vector<char> line_;  // reused buffer
 };
 
-// Exact decimal text of a time in ns, as seconds: 1250000000 -> "1.25".
-std::string format_time_ns(std::int64_t ns);
+// Exact decimal text of a time in ns, as seconds: 1250000000 -> "1.25" (seconds.h).
+using common::format_time_ns;
 
 }  // namespace lifeline::master

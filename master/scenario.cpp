@@ -94,6 +94,9 @@
 #include <utility>
 #include <vector>
 
+#include "number_text.h"
+#include "seconds.h"
+
 namespace lifeline::master {
 
 std::string Mark::str() const {
@@ -138,72 +141,8 @@ std::string Scenario::node_of(const std::string& component) const {
 
 namespace {
 
-// ---- Exact decimal seconds ---------------------------------------------------------------
-
-enum class SecondsResult { ok, not_a_number, not_whole_ns, out_of_range };
-
 bool is_digit(char c) {
   return c >= '0' && c <= '9';
-}
-
-SecondsResult parse_seconds(std::string_view s, std::int64_t& ns) {
-  std::size_t i = 0;
-  bool negative = false;
-  if (i < s.size() && (s[i] == '+' || s[i] == '-')) negative = s[i++] == '-';
-  std::string digits;      // every digit written, integer part then fraction
-  long long exponent = 0;  // value = digits * 10^exponent seconds
-  while (i < s.size() && is_digit(s[i])) digits += s[i++];
-  if (i < s.size() && s[i] == '.') {
-    for (++i; i < s.size() && is_digit(s[i]); ++i) {
-      digits += s[i];
-      --exponent;
-    }
-  }
-  if (digits.empty()) return SecondsResult::not_a_number;
-  if (i < s.size() && (s[i] == 'e' || s[i] == 'E')) {
-    ++i;
-    bool exponent_negative = false;
-    if (i < s.size() && (s[i] == '+' || s[i] == '-')) exponent_negative = s[i++] == '-';
-    const std::size_t first = i;
-    long long e = 0;
-    while (i < s.size() && is_digit(s[i])) {
-      if (e < 1'000'000'000) e = e * 10 + (s[i] - '0');  // saturate: far beyond any range
-      ++i;
-    }
-    if (i == first) return SecondsResult::not_a_number;
-    exponent += exponent_negative ? -e : e;
-  }
-  if (i != s.size()) return SecondsResult::not_a_number;
-
-  const std::size_t lead = digits.find_first_not_of('0');
-  if (lead == std::string::npos) {  // zero, whatever the exponent
-    ns = 0;
-    return SecondsResult::ok;
-  }
-  digits.erase(0, lead);
-  const std::size_t last = digits.find_last_not_of('0');
-  exponent += static_cast<long long>(digits.size() - 1 - last);
-  digits.resize(last + 1);
-
-  const long long ns_exponent = exponent + 9;               // value = digits * 10^ns_exponent ns
-  if (ns_exponent < 0) return SecondsResult::not_whole_ns;  // the last digit is not zero
-  if (static_cast<long long>(digits.size()) + ns_exponent > 19) return SecondsResult::out_of_range;
-  std::uint64_t magnitude = 0;  // at most 19 digits: below 10^19 < 2^64
-  for (char c : digits) magnitude = magnitude * 10 + static_cast<std::uint64_t>(c - '0');
-  for (long long k = 0; k < ns_exponent; ++k) {
-    if (magnitude > std::numeric_limits<std::uint64_t>::max() / 10)
-      return SecondsResult::out_of_range;
-    magnitude *= 10;
-  }
-  const std::uint64_t limit = static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max());
-  if (magnitude > limit + (negative ? 1 : 0)) return SecondsResult::out_of_range;
-  if (!negative)
-    ns = static_cast<std::int64_t>(magnitude);
-  else if (magnitude == limit + 1)
-    ns = std::numeric_limits<std::int64_t>::min();
-  else
-    ns = -static_cast<std::int64_t>(magnitude);
-  return SecondsResult::ok;
 }
 
 // ---- Texts for messages -------------------------------------------------------------------
@@ -449,14 +388,14 @@ std::string Loader::text(const Value& v, const std::string& expected) const {
 std::int64_t Loader::seconds_ns(const Value& v) const {
   const std::string t = text(v, "a number of seconds");
   std::int64_t ns = 0;
-  switch (parse_seconds(t, ns)) {
-    case SecondsResult::ok:
+  switch (common::parse_seconds_ns(t, ns)) {
+    case common::SecondsResult::ok:
       return ns;
-    case SecondsResult::not_a_number:
+    case common::SecondsResult::not_a_number:
       break;
-    case SecondsResult::not_whole_ns:
+    case common::SecondsResult::not_whole_ns:
       fail(v.mark, v.field, t + " s is not a whole number of nanoseconds");
-    case SecondsResult::out_of_range:
+    case common::SecondsResult::out_of_range:
       fail(v.mark, v.field, t + " s is out of range (at most about 292 years in nanoseconds)");
   }
   fail(v.mark, v.field, "expected a number of seconds, got " + in_quotes(t));
@@ -1118,10 +1057,7 @@ Scenario Loader::load() {
 
 std::string drill_script_text(const Drill& drill) {
   // Shortest round-trip decimals, so the file says 0.3 where the scenario does.
-  auto number = [](double v) {
-    char buf[32];
-    return std::string(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
-  };
+  const auto number = &common::number_text;
   std::string text =
       "# time [s]  reading value [for duration [s]] | coordinate value over duration [s]"
       "  (from the scenario)\n";
@@ -1146,13 +1082,6 @@ std::string drill_script_text(const Drill& drill) {
     text += "\n";
   }
   return text;
-}
-
-bool parse_seconds_ns(const std::string& text, std::int64_t& ns) {
-  std::int64_t value = 0;
-  if (parse_seconds(text, value) != SecondsResult::ok) return false;
-  ns = value;
-  return true;
 }
 
 Scenario load_scenario(const std::filesystem::path& file) {

@@ -187,8 +187,4 @@ struct Scenario {
 // Throws ScenarioError for the first problem found.
 Scenario load_scenario(const std::filesystem::path& file);
 
-// Exact decimal seconds ("0.01", "1e-3", "120") to integer nanoseconds; false if the text is
-// not a number or is not a whole number of nanoseconds.
-bool parse_seconds_ns(const std::string& text, std::int64_t& ns);
-
 }  // namespace lifeline::master

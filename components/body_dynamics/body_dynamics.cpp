@@ -1,11 +1,13 @@
 #include "body_dynamics.h"
-#include "substeps.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <stdexcept>
 #include <string>
+
+#include "number_text.h"
+#include "parameter_checks.h"
+#include "substeps.h"
 
 namespace lifeline::body_dynamics {
 namespace {
@@ -14,28 +16,7 @@ namespace {
 // order of operations is not rejected for a rounding error.
 constexpr double kTriangleSlack = 1e-12;
 
-// Shortest text that reads back as the same double: "-1", "0.1", "nan", "inf".
-std::string number(double x) {
-  char buf[32];
-  const auto res = std::to_chars(buf, buf + sizeof buf, x);
-  return std::string(buf, res.ptr);
-}
-
-void require_positive_finite(double x, const char* name) {
-  if (!(std::isfinite(x) && x > 0.0)) {
-    throw std::invalid_argument(std::string(name) + " must be positive and finite, got " +
-                                number(x));
-  }
-}
-
-void require_finite(const Vec3& x, const std::string& name) {
-  static constexpr const char* kAxis[] = {".x", ".y", ".z"};
-  for (int i = 0; i < 3; ++i) {
-    if (!std::isfinite(x[i])) {
-      throw std::invalid_argument(name + kAxis[i] + " must be finite, got " + number(x[i]));
-    }
-  }
-}
+using common::number_text;
 
 // The principal moments of a real mass distribution: each is at most the sum of the other two.
 void require_triangle(const Vec3& inertia, int i, const char* name, const char* others) {
@@ -44,8 +25,8 @@ void require_triangle(const Vec3& inertia, int i, const char* name, const char* 
   const double c = inertia[(i + 2) % 3];
   if (a - (b + c) > kTriangleSlack * (a + b + c)) {
     throw std::invalid_argument(std::string(name) + " must be at most " + others +
-                                " (triangle inequality of principal moments), got " + number(a) +
-                                " > " + number(b) + " + " + number(c));
+                                " (triangle inequality of principal moments), got " +
+                                number_text(a) + " > " + number_text(b) + " + " + number_text(c));
   }
 }
 
@@ -125,35 +106,26 @@ Integrator parse_integrator(const std::string& name) {
 }
 
 void validate(const Parameters& p) {
-  require_positive_finite(p.mass, "mass");
-  require_positive_finite(p.inertia.x(), "inertia.x");
-  require_positive_finite(p.inertia.y(), "inertia.y");
-  require_positive_finite(p.inertia.z(), "inertia.z");
+  sdk::require_positive_finite("mass", p.mass);
+  for (int i = 0; i < 3; ++i)
+    sdk::require_positive_finite(std::string("inertia.") + sdk::kXyz[i], p.inertia[i]);
   require_triangle(p.inertia, 0, "inertia.x", "inertia.y + inertia.z");
   require_triangle(p.inertia, 1, "inertia.y", "inertia.z + inertia.x");
   require_triangle(p.inertia, 2, "inertia.z", "inertia.x + inertia.y");
-  require_finite(p.r0, "r0");
-  require_finite(p.v0, "v0");
+  sdk::require_finite_xyz("r0", p.r0);
+  sdk::require_finite_xyz("v0", p.v0);
   static constexpr const char* kQuatNames[] = {"q0.x", "q0.y", "q0.z", "q0.w"};  // coeffs order
-  for (int i = 0; i < 4; ++i) {
-    if (!std::isfinite(p.q0.coeffs()[i])) {
-      throw std::invalid_argument(std::string(kQuatNames[i]) + " must be finite, got " +
-                                  number(p.q0.coeffs()[i]));
-    }
-  }
+  for (int i = 0; i < 4; ++i) sdk::require_finite(kQuatNames[i], p.q0.coeffs()[i]);
   // stableNorm: a tiny but non-zero q0 (1e-200) must not underflow to "zero".
   if (!(p.q0.coeffs().stableNorm() > 0.0)) {
     throw std::invalid_argument("q0 must be non-zero (it is normalised), got (0, 0, 0, 0)");
   }
-  require_finite(p.omega0, "omega0");
-  if (!(std::isfinite(p.orbit_n) && p.orbit_n >= 0.0)) {
-    throw std::invalid_argument("orbit.n must be non-negative and finite, got " +
-                                number(p.orbit_n));
-  }
+  sdk::require_finite_xyz("omega0", p.omega0);
+  sdk::require_non_negative_finite("orbit.n", p.orbit_n);
   if (p.integrator != Integrator::semi_implicit_euler && p.integrator != Integrator::rk4) {
     throw std::invalid_argument("integrator must be 'semi_implicit_euler' or 'rk4'");
   }
-  require_positive_finite(p.max_step, "max_step");
+  sdk::require_positive_finite("max_step", p.max_step);
 }
 
 State initial_state(const Parameters& p) {

@@ -2,17 +2,13 @@
 
 #include <string>
 
+#include "vector_names.h"
+
 namespace lifeline::body_dynamics {
-namespace {
 
-constexpr const char* kXyz[] = {"x", "y", "z"};
-constexpr const char* kWxyz[] = {"w", "x", "y", "z"};
-
-double& quat_part(Quat& q, int i) {
-  return i == 0 ? q.w() : q.vec()[i - 1];
-}
-
-}  // namespace
+using sdk::kWxyz;
+using sdk::kXyz;
+using sdk::wxyz_part;
 
 void declare_body_interface(sdk::Ports& p, BodyData& b,
                             const std::function<void(sdk::Ports&)>& extra_parameters) {
@@ -33,7 +29,7 @@ void declare_body_interface(sdk::Ports& p, BodyData& b,
     p.parameter(std::string("v0.") + kXyz[i], b.params.v0[i], 0.0, "m/s",
                 "initial velocity in WCS");
   for (int i = 0; i < 4; ++i)
-    p.parameter(std::string("q0.") + kWxyz[i], quat_part(b.params.q0, i), i == 0 ? 1.0 : 0.0, "",
+    p.parameter(std::string("q0.") + kWxyz[i], wxyz_part(b.params.q0, i), i == 0 ? 1.0 : 0.0, "",
                 "initial attitude LCS -> WCS (normalised)");
   for (int i = 0; i < 3; ++i)
     p.parameter(std::string("omega0.") + kXyz[i], b.params.omega0[i], 0.0, "rad/s",
@@ -48,7 +44,7 @@ void declare_body_interface(sdk::Ports& p, BodyData& b,
     p.output(std::string("v.") + kXyz[i], b.state.v[i], "m/s", "velocity in WCS",
              Feedthrough::none);
   for (int i = 0; i < 4; ++i)
-    p.output(std::string("q.") + kWxyz[i], quat_part(b.state.q, i), "",
+    p.output(std::string("q.") + kWxyz[i], wxyz_part(b.state.q, i), "",
              "attitude, unit quaternion LCS -> WCS", Feedthrough::none);
   for (int i = 0; i < 3; ++i)
     p.output(std::string("omega.") + kXyz[i], b.state.omega[i], "rad/s", "angular velocity in LCS",

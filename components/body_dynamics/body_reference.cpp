@@ -6,7 +6,6 @@
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include <array>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -16,17 +15,16 @@
 #include <type_traits>
 #include <utility>
 
+#include "number_text.h"
+#include "parameter_checks.h"
+
 namespace lifeline::body_dynamics {
 namespace {
 
 // y = (r, v, q, omega): 3 + 3 + 4 + 3 entries, q scalar first as in the ICD.
 constexpr sunindextype kStateSize = 13;
 
-std::string number(double x) {
-  char buf[32];
-  const auto res = std::to_chars(buf, buf + sizeof buf, x);
-  return std::string(buf, res.ptr);
-}
+using common::number_text;
 
 void pack(const State& s, sunrealtype* y) {
   for (int i = 0; i < 3; ++i) {
@@ -128,7 +126,7 @@ struct Reference::Impl {
     std::unique_ptr<char, decltype(&std::free)> name(CVodeGetReturnFlagName(flag), &std::free);
     std::string what = std::string("CVODE: ") + call + " failed with " +
                        (name ? name.get() : std::to_string(flag).c_str());
-    if (in_step) what += " in the macro-step from t = " + number(t);
+    if (in_step) what += " in the macro-step from t = " + number_text(t);
     if (message[0] != '\0') what += " (" + std::string(message.data()) + ")";
     message[0] = '\0';
     throw std::runtime_error(what);
@@ -137,12 +135,8 @@ struct Reference::Impl {
 
 void validate(const ReferenceParameters& p) {
   validate(p.body);
-  if (!(std::isfinite(p.rtol) && p.rtol > 0.0 && p.rtol < 1.0)) {
-    throw std::invalid_argument("rtol must be in (0, 1), got " + number(p.rtol));
-  }
-  if (!(std::isfinite(p.atol) && p.atol > 0.0)) {
-    throw std::invalid_argument("atol must be positive and finite, got " + number(p.atol));
-  }
+  sdk::require_in_open_interval("rtol", p.rtol, 0.0, 1.0);
+  sdk::require_positive_finite("atol", p.atol);
   if (p.max_num_steps <= 0) {
     throw std::invalid_argument("max_num_steps must be positive, got " +
                                 std::to_string(p.max_num_steps));

@@ -1,33 +1,14 @@
 #include "camera_rig.h"
-#include "substeps.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
-#include <stdexcept>
 #include <string>
+
+#include "parameter_checks.h"
+#include "substeps.h"
 
 namespace lifeline::camera_rig {
 namespace {
-
-// Shortest text that reads back as the same double: "-1", "0.1", "nan", "inf".
-std::string number(double x) {
-  char buf[32];
-  const auto res = std::to_chars(buf, buf + sizeof buf, x);
-  return std::string(buf, res.ptr);
-}
-
-void require_positive_finite(double x, const std::string& name) {
-  if (!(std::isfinite(x) && x > 0.0)) {
-    throw std::invalid_argument(name + " must be positive and finite, got " + number(x));
-  }
-}
-
-void require_non_negative_finite(double x, const std::string& name) {
-  if (!(std::isfinite(x) && x >= 0.0)) {
-    throw std::invalid_argument(name + " must be non-negative and finite, got " + number(x));
-  }
-}
 
 // One axis's (theta, theta') and its derivative.
 struct AxisState {
@@ -73,25 +54,25 @@ void apply_stop(double limit, AxisState& x) {
 }  // namespace
 
 void validate(const Parameters& p) {
-  require_positive_finite(p.R, "R");
-  require_positive_finite(p.K_t, "K_t");
-  require_positive_finite(p.K_e, "K_e");
-  require_positive_finite(p.J, "J");
-  require_non_negative_finite(p.b, "b");
+  using sdk::require_non_negative_finite;
+  using sdk::require_positive_finite;
+  require_positive_finite("R", p.R);
+  require_positive_finite("K_t", p.K_t);
+  require_positive_finite("K_e", p.K_e);
+  require_positive_finite("J", p.J);
+  require_non_negative_finite("b", p.b);
   // K_p > 0 is what makes (CL) a position loop at all; K_d >= 0 keeps zeta at least that of
   // the motor's own damping.
-  require_positive_finite(p.K_p, "K_p");
-  require_non_negative_finite(p.K_d, "K_d");
-  require_positive_finite(p.U_max, "U_max");
+  require_positive_finite("K_p", p.K_p);
+  require_non_negative_finite("K_d", p.K_d);
+  require_positive_finite("U_max", p.U_max);
   for (int i = 0; i < kAxisCount; ++i) {
     const std::string name = std::string("limit.") + kAxisNames[i];
-    require_positive_finite(p.limit[i], name);
+    require_positive_finite(name, p.limit[i]);
     // Beyond pi a ring could pass its own stop from the other side: no mechanical meaning.
-    if (p.limit[i] > std::numbers::pi) {
-      throw std::invalid_argument(name + " must be at most pi, got " + number(p.limit[i]));
-    }
+    if (p.limit[i] > std::numbers::pi) sdk::reject_parameter(name, "at most pi", p.limit[i]);
   }
-  require_positive_finite(p.max_step, "max_step");
+  require_positive_finite("max_step", p.max_step);
 }
 
 double natural_frequency(const Parameters& p) {

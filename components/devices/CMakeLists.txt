@@ -6,6 +6,6 @@ add_library(devices_model STATIC script.cpp gestures.cpp mapping.cpp trace.cpp p
                           udp_bridge.cpp)
 target_include_directories(devices_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(devices_model PUBLIC hand_dynamics_model Threads::Threads
-                      PRIVATE lifeline_warnings)
+                      PRIVATE lifeline_common lifeline_warnings)
 
 lifeline_add_fmu(devices SOURCES fmu.cpp LIBRARIES devices_model)

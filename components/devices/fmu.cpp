@@ -15,6 +15,7 @@
 #include "script.h"
 #include "trace.h"
 #include "udp_bridge.h"
+#include "vector_names.h"
 
 namespace lifeline::devices {
 namespace {
@@ -57,7 +58,7 @@ class DevicesComponent final : public sdk::Component {
       const auto hand = static_cast<Hand>(h);
       const std::string prefix(hand_prefix(hand));
       for (int k = 0; k < kHandCoordinates; ++k) {
-        const std::string index = "[" + std::to_string(k + 1) + "]";
+        const std::string index = sdk::index_suffix(k);
         const bool metres = k < 3;  // r_h; then the wrist's angles and the finger bends
         p.output(prefix + index, targets_.qd[h][k], metres ? "m" : "rad",
                  "desired hand coordinate q_d", Feedthrough::none);

@@ -2,10 +2,10 @@
 // quote and print numbers alike.
 #pragma once
 
-#include <array>
-#include <charconv>
 #include <string>
 #include <string_view>
+
+#include "number_text.h"
 
 namespace lifeline::devices {
 
@@ -13,11 +13,6 @@ inline std::string quoted(std::string_view s) {
   return "'" + std::string(s) + "'";
 }
 
-// Shortest round-trip form of a number.
-inline std::string number_text(double v) {
-  std::array<char, 32> buf{};
-  const auto res = std::to_chars(buf.data(), buf.data() + buf.size(), v);
-  return std::string(buf.data(), res.ptr);
-}
+using common::number_text;  // shortest round-trip form of a number
 
 }  // namespace lifeline::devices

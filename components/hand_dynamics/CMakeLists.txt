@@ -14,7 +14,7 @@ add_library(hand_dynamics_model STATIC
   semi_implicit_euler.cpp
   collision.cpp)
 target_include_directories(hand_dynamics_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(hand_dynamics_model PUBLIC Eigen3::Eigen PRIVATE lifeline_warnings)
+target_link_libraries(hand_dynamics_model PUBLIC Eigen3::Eigen PRIVATE lifeline_common lifeline_warnings)
 
 # The panel's elements as bodies, and the scene that steps both hands and the panel together.
 target_sources(hand_dynamics_model PRIVATE panel.cpp scene.cpp)

@@ -6,6 +6,7 @@
 
 #include "component.h"
 #include "scene.h"
+#include "vector_names.h"
 
 namespace lifeline::hand_dynamics {
 namespace {
@@ -26,7 +27,7 @@ class HandDynamicsComponent final : public sdk::Component {
       const std::string side = kSide[h];
       const JointVector rest = neutral_pose(h == 0 ? Side::left : Side::right);
       for (int i = 0; i < kDof; ++i) {
-        const std::string index = "[" + std::to_string(i + 1) + "]";
+        const std::string index = sdk::index_suffix(i);
         const char* unit = i < 3 ? "m" : "rad";
         const char* rate = i < 3 ? "m/s" : "rad/s";
         p.input(side + ".qd" + index, data_.q_desired[h][i], rest[i], unit,

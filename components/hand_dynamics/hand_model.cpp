@@ -1,11 +1,12 @@
 #include "hand_model.h"
 
-#include <charconv>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
 #include <Eigen/Eigenvalues>
+
+#include "number_text.h"
 
 namespace lifeline::hand_dynamics {
 namespace {
@@ -14,11 +15,7 @@ namespace {
 // axis after a mirror, a rotation built from angles).
 constexpr double kUnitTolerance = 1e-9;
 
-std::string number(double x) {
-  char buf[32];
-  const auto res = std::to_chars(buf, buf + sizeof buf, x);
-  return std::string(buf, res.ptr);
-}
+using common::number_text;
 
 [[noreturn]] void reject(const Body& b, int i, const std::string& what) {
   throw std::invalid_argument("body " + std::to_string(i) + " '" + b.name + "': " + what);
@@ -30,7 +27,7 @@ void validate(const Body& b, int i) {
            "parent must be a body before it (or the torso, -1), got " + std::to_string(b.parent));
   }
   if (!b.axis.allFinite() || std::abs(b.axis.norm() - 1.0) > kUnitTolerance) {
-    reject(b, i, "axis must be a finite unit vector, norm is " + number(b.axis.norm()));
+    reject(b, i, "axis must be a finite unit vector, norm is " + number_text(b.axis.norm()));
   }
   const Mat3& e = b.placement.rotation;
   if (!e.allFinite() || !b.placement.origin.allFinite() ||
@@ -39,7 +36,7 @@ void validate(const Body& b, int i) {
     reject(b, i, "placement must be a finite proper rotation and a finite origin");
   }
   if (!(std::isfinite(b.mass) && b.mass >= 0.0)) {
-    reject(b, i, "mass must be finite and non-negative, got " + number(b.mass));
+    reject(b, i, "mass must be finite and non-negative, got " + number_text(b.mass));
   }
   if (!b.com.allFinite()) reject(b, i, "com must be finite");
   const Mat3& inertia = b.inertia_about_com;
@@ -58,12 +55,12 @@ void validate(const Body& b, int i) {
            "inequality");
   }
   if (!(std::isfinite(b.armature) && b.armature >= 0.0)) {
-    reject(b, i, "armature must be finite and non-negative, got " + number(b.armature));
+    reject(b, i, "armature must be finite and non-negative, got " + number_text(b.armature));
   }
   if (std::isnan(b.lower_limit) || std::isnan(b.upper_limit) || b.lower_limit > b.upper_limit) {
     reject(b, i,
-           "lower_limit must not exceed upper_limit, got " + number(b.lower_limit) + " > " +
-               number(b.upper_limit));
+           "lower_limit must not exceed upper_limit, got " + number_text(b.lower_limit) + " > " +
+               number_text(b.upper_limit));
   }
 }
 

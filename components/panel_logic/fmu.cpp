@@ -3,16 +3,14 @@
 
 #include "component.h"
 #include "panel_logic.h"
+#include "vector_names.h"
 
 namespace lifeline::panel_logic {
 namespace {
 
-constexpr const char* kXyz[] = {"x", "y", "z"};
-constexpr const char* kWxyz[] = {"w", "x", "y", "z"};
-
-double& quat_part(Quat& q, int i) {
-  return i == 0 ? q.w() : q.vec()[i - 1];
-}
+using sdk::kWxyz;
+using sdk::kXyz;
+using sdk::wxyz_part;
 
 class PanelLogicComponent final : public sdk::Component {
  public:
@@ -38,7 +36,7 @@ class PanelLogicComponent final : public sdk::Component {
     for (int i = 0; i < 3; ++i)
       p.input(std::string("v.") + kXyz[i], in_.v[i], 0.0, "m/s", "sensed velocity in WCS");
     for (int i = 0; i < 4; ++i)
-      p.input(std::string("q.") + kWxyz[i], quat_part(in_.q, i), i == 0 ? 1.0 : 0.0, "",
+      p.input(std::string("q.") + kWxyz[i], wxyz_part(in_.q, i), i == 0 ? 1.0 : 0.0, "",
               "sensed attitude LCS -> WCS");
     for (int i = 0; i < 3; ++i)
       p.input(std::string("omega.") + kXyz[i], in_.omega[i], 0.0, "rad/s",

@@ -3,10 +3,10 @@
 #include "panel_logic.h"
 
 #include <array>
-#include <charconv>
 #include <cmath>
-#include <stdexcept>
 #include <string>
+
+#include "parameter_checks.h"
 
 namespace lifeline::panel_logic {
 
@@ -75,47 +75,23 @@ State transition(const State& s, const Inputs& u) {
   return next;
 }
 
-// Shortest round-trip form ("0.0087266", "-1", "nan", "inf") for error messages.
-std::string number_text(double v) {
-  std::array<char, 32> buf{};
-  const auto res = std::to_chars(buf.data(), buf.data() + buf.size(), v);
-  return std::string(buf.data(), res.ptr);
-}
-
-// Throws unless x is finite and > 0.
-void require_positive(const char* name, double x) {
-  if (!std::isfinite(x)) {
-    throw std::invalid_argument(std::string(name) + " must be finite, got " + number_text(x));
-  }
-  if (!(x > 0)) {
-    throw std::invalid_argument(std::string(name) + " must be positive, got " + number_text(x));
-  }
-}
-
 }  // namespace
 
 void validate(const Parameters& p) {
-  require_positive("thrust", p.thrust);
-  static constexpr std::array<const char*, 3> torque_names{"torque_max.x", "torque_max.y",
-                                                           "torque_max.z"};
-  for (int i = 0; i < 3; ++i) require_positive(torque_names[i], p.torque_max[i]);
-  require_positive("aah.deadband", p.aah_deadband);
-  static constexpr std::array<const char*, 3> target_names{"rtrn.target.x", "rtrn.target.y",
-                                                           "rtrn.target.z"};
-  for (int i = 0; i < 3; ++i) {
-    if (!std::isfinite(p.rtrn_target[i])) {
-      throw std::invalid_argument(std::string(target_names[i]) + " must be finite, got " +
-                                  number_text(p.rtrn_target[i]));
-    }
-  }
-  require_positive("rtrn.speed", p.rtrn_speed);
-  require_positive("rtrn.radius", p.rtrn_radius);
-  require_positive("rtrn.tolerance", p.rtrn_tolerance);
+  // Finite first, then > 0: "thrust must be finite, got inf".
+  const auto positive = [](const std::string& name, double x) {
+    sdk::require_finite(name, x);
+    sdk::require_positive(name, x);
+  };
+  positive("thrust", p.thrust);
+  for (int i = 0; i < 3; ++i) positive(std::string("torque_max.") + sdk::kXyz[i], p.torque_max[i]);
+  positive("aah.deadband", p.aah_deadband);
+  sdk::require_finite_xyz("rtrn.target", p.rtrn_target);
+  positive("rtrn.speed", p.rtrn_speed);
+  positive("rtrn.radius", p.rtrn_radius);
+  positive("rtrn.tolerance", p.rtrn_tolerance);
   // A threshold of 0 would read sensor noise as a deflection; 1 or more could never be reached.
-  if (!(p.joy_threshold > 0 && p.joy_threshold < 1)) {
-    throw std::invalid_argument("joy.threshold must be in (0, 1), got " +
-                                number_text(p.joy_threshold));
-  }
+  sdk::require_in_open_interval("joy.threshold", p.joy_threshold, 0.0, 1.0);
 }
 
 Commands commands(const Parameters& p, const State& s, const Inputs& u) {

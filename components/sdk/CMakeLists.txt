@@ -4,7 +4,7 @@ target_include_directories(lifeline_fmi2 INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 
 # The SDK: declaration table, instance and state machine, state serialisation, XML writer.
 add_library(lifeline_sdk STATIC ports.cpp instance.cpp model_description.cpp)
-target_link_libraries(lifeline_sdk PUBLIC lifeline_fmi2 PRIVATE lifeline_warnings)
+target_link_libraries(lifeline_sdk PUBLIC lifeline_fmi2 PRIVATE lifeline_common lifeline_warnings)
 
 # The exported fmi2* functions: linked into each FMU library only.
 add_library(lifeline_sdk_fmi2 OBJECT fmi2_functions.cpp)

@@ -1,5 +1,4 @@
 // modelDescription.xml, generated from a component's declaration (FMI 2.0.4 section 2.2).
-#include <charconv>
 #include <cstdint>
 #include <cstdio>
 #include <map>
@@ -8,40 +7,15 @@
 #include <string>
 
 #include "component.h"
+#include "number_text.h"
+#include "xml_text.h"
 
 namespace lifeline::sdk {
 
 namespace {
 
-std::string escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
-// The shortest text that reads back as the same double.
-std::string real_text(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
+using common::number_text;
+using common::xml_escape;
 
 // SI base-unit exponents of the units the components use, for <UnitDefinitions>.
 struct BaseUnit {
@@ -63,13 +37,13 @@ std::string start_text(const Value& v) {
       [](const auto& x) -> std::string {
         using T = std::decay_t<decltype(x)>;
         if constexpr (std::is_same_v<T, double>)
-          return real_text(x);
+          return number_text(x);
         else if constexpr (std::is_same_v<T, int>)
           return std::to_string(x);
         else if constexpr (std::is_same_v<T, bool>)
           return x ? "true" : "false";
         else
-          return escape(x);
+          return xml_escape(x);
       },
       v);
 }
@@ -111,11 +85,11 @@ std::string model_description_xml(Component& c) {
 
   std::ostringstream x;
   x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  x << "<fmiModelDescription fmiVersion=\"2.0\" modelName=\"" << escape(id.model_identifier)
-    << "\" guid=\"" << guid_of(id, vars) << "\" description=\"" << escape(id.description)
+  x << "<fmiModelDescription fmiVersion=\"2.0\" modelName=\"" << xml_escape(id.model_identifier)
+    << "\" guid=\"" << guid_of(id, vars) << "\" description=\"" << xml_escape(id.description)
     << "\" generationTool=\"Lifeline component SDK\" variableNamingConvention=\"structured\" "
        "numberOfEventIndicators=\"0\">\n";
-  x << "  <CoSimulation modelIdentifier=\"" << escape(id.model_identifier)
+  x << "  <CoSimulation modelIdentifier=\"" << xml_escape(id.model_identifier)
     << "\" canHandleVariableCommunicationStepSize=\"true\" canGetAndSetFMUstate=\"true\" "
        "canSerializeFMUstate=\"true\" canNotUseMemoryManagementFunctions=\"true\" "
        "canInterpolateInputs=\"false\" maxOutputDerivativeOrder=\"0\" "
@@ -127,7 +101,7 @@ std::string model_description_xml(Component& c) {
   if (!units.empty()) {
     x << "  <UnitDefinitions>\n";
     for (const auto& u : units) {
-      x << "    <Unit name=\"" << escape(u) << "\">";
+      x << "    <Unit name=\"" << xml_escape(u) << "\">";
       auto it = known_units().find(u);
       if (it != known_units().end()) {
         const BaseUnit& b = it->second;
@@ -151,15 +125,15 @@ std::string model_description_xml(Component& c) {
        "    <Category name=\"logAll\"/>\n"
        "  </LogCategories>\n";
   const DefaultExperiment& de = id.default_experiment;
-  x << "  <DefaultExperiment startTime=\"" << real_text(de.start_time) << "\" stopTime=\""
-    << real_text(de.stop_time) << "\" tolerance=\"" << real_text(de.tolerance) << "\" stepSize=\""
-    << real_text(de.step_size) << "\"/>\n";
+  x << "  <DefaultExperiment startTime=\"" << number_text(de.start_time) << "\" stopTime=\""
+    << number_text(de.stop_time) << "\" tolerance=\"" << number_text(de.tolerance)
+    << "\" stepSize=\"" << number_text(de.step_size) << "\"/>\n";
 
   x << "  <ModelVariables>\n";
   for (size_t i = 0; i < vars.size(); ++i) {
     const Variable& v = vars[i];
     x << "    <!-- index " << i + 1 << " -->\n";
-    x << "    <ScalarVariable name=\"" << escape(v.name) << "\" valueReference=\"" << i
+    x << "    <ScalarVariable name=\"" << xml_escape(v.name) << "\" valueReference=\"" << i
       << "\" causality=\"" << to_string(v.causality) << "\" variability=\""
       << to_string(v.variability) << "\"";
     // Parameters are initial="exact" with a start; inputs have a start and no initial;
@@ -168,11 +142,11 @@ std::string model_description_xml(Component& c) {
     if (v.causality == Causality::parameter) x << " initial=\"exact\"";
     if (v.causality == Causality::output || v.causality == Causality::local)
       x << " initial=\"calculated\"";
-    if (!v.description.empty()) x << " description=\"" << escape(v.description) << "\"";
+    if (!v.description.empty()) x << " description=\"" << xml_escape(v.description) << "\"";
     x << ">\n      <" << to_string(v.type);
-    if (v.type == Type::real && !v.unit.empty()) x << " unit=\"" << escape(v.unit) << "\"";
-    if (v.min) x << " min=\"" << real_text(*v.min) << "\"";
-    if (v.max) x << " max=\"" << real_text(*v.max) << "\"";
+    if (v.type == Type::real && !v.unit.empty()) x << " unit=\"" << xml_escape(v.unit) << "\"";
+    if (v.min) x << " min=\"" << number_text(*v.min) << "\"";
+    if (v.max) x << " max=\"" << number_text(*v.max) << "\"";
     if (has_start) x << " start=\"" << start_text(v.start) << "\"";
     x << "/>\n    </ScalarVariable>\n";
   }

@@ -9,16 +9,14 @@
 #include "component.h"
 #include "frame_pipeline.h"
 #include "hand_parameters.h"
+#include "vector_names.h"
 
 namespace lifeline::stereo_render {
 namespace {
 
-constexpr const char* kXyz[] = {"x", "y", "z"};
-constexpr const char* kWxyz[] = {"w", "x", "y", "z"};
-
-double& quat_part(Eigen::Quaterniond& q, int i) {
-  return i == 0 ? q.w() : q.vec()[i - 1];
-}
+using sdk::kWxyz;
+using sdk::kXyz;
+using sdk::wxyz_part;
 
 // f(a), with a RenderError turned into the ModelError the SDK reports as the FMU's failure.
 template <class F, class A>
@@ -45,15 +43,15 @@ class StereoRenderComponent final : public sdk::Component {
       p.input(std::string("r.") + kXyz[i], state_.r[i], i == 0 ? 1.0 : 0.0, "m",
               "cosmonaut position in WCS");
     for (int i = 0; i < 4; ++i)
-      p.input(std::string("q.") + kWxyz[i], quat_part(state_.q, i), i == 0 ? 1.0 : 0.0, "",
+      p.input(std::string("q.") + kWxyz[i], wxyz_part(state_.q, i), i == 0 ? 1.0 : 0.0, "",
               "cosmonaut attitude, LCS -> WCS");
     for (int h = 0; h < 2; ++h) {
       const auto side = h == 0 ? hand_dynamics::Side::left : hand_dynamics::Side::right;
       const hand_dynamics::JointVector rest = hand_dynamics::neutral_pose(side);
       hand_dynamics::JointVector& q = h == 0 ? state_.left : state_.right;
       for (int k = 0; k < hand_dynamics::kDof; ++k)
-        p.input(std::string(h == 0 ? "left" : "right") + ".q[" + std::to_string(k + 1) + "]", q[k],
-                rest[k], k < 3 ? "m" : "rad", "hand coordinate (ICD.md q[1..21])");
+        p.input(std::string(h == 0 ? "left" : "right") + ".q" + sdk::index_suffix(k), q[k], rest[k],
+                k < 3 ? "m" : "rad", "hand coordinate (ICD.md q[1..21])");
     }
     hand_dynamics::PanelReadings& r = state_.panel;
     p.input("pwr_switch", r.pwr_switch, 0.0, "", "PWR toggle in [0,1]");

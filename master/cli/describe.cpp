@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <array>
-#include <charconv>
 #include <exception>
 #include <memory>
 #include <string>
@@ -12,18 +11,13 @@
 
 #include "commands.h"
 #include "fmu.h"
+#include "number_text.h"
 
 namespace lifeline::cli {
 
 namespace {
 
 using namespace lifeline::master;
-
-std::string number(double d) {
-  char buf[32];
-  auto r = std::to_chars(buf, buf + sizeof buf, d);
-  return std::string(buf, r.ptr);
-}
 
 std::string capabilities(const ModelDescription& md) {
   std::vector<std::string> on;
@@ -50,7 +44,8 @@ std::string capabilities(const ModelDescription& md) {
 std::string default_experiment(const ModelDescription& md) {
   std::string out;
   auto add = [&](const char* name, const std::optional<double>& v, const char* unit) {
-    if (v) out += (out.empty() ? "" : ", ") + std::string(name) + " " + number(*v) + unit;
+    if (v)
+      out += (out.empty() ? "" : ", ") + std::string(name) + " " + common::number_text(*v) + unit;
   };
   add("start", md.start_time, " s");
   add("stop", md.stop_time, " s");

@@ -5,11 +5,9 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
-#include <charconv>
 #include <chrono>
 #include <cstdint>
 #include <exception>
-#include <limits>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -18,7 +16,9 @@
 
 #include "commands.h"
 #include "fmu.h"
+#include "number_text.h"
 #include "result_writer.h"
+#include "seconds.h"
 
 namespace lifeline::cli {
 
@@ -38,78 +38,27 @@ struct UsageError : std::runtime_error {
 
 // Decimal seconds ("0.001", "-0.5", "2", "1e-3") to exact integer nanoseconds.
 std::int64_t parse_seconds_ns(std::string_view text, const std::string& what) {
-  auto bad = [&](const std::string& why) -> UsageError {
-    return UsageError(what + ": \"" + std::string(text) + "\" " + why);
-  };
-  std::string_view s = text;
-  bool negative = false;
-  if (!s.empty() && (s.front() == '-' || s.front() == '+')) {
-    negative = s.front() == '-';
-    s.remove_prefix(1);
-  }
-  std::string digits;  // all significant digits, integer and fraction part
-  int exponent = 0;    // value = digits * 10^exponent seconds
-  bool seen_digit = false, seen_point = false;
-  std::size_t i = 0;
-  for (; i < s.size(); ++i) {
-    char c = s[i];
-    if (c >= '0' && c <= '9') {
-      seen_digit = true;
-      if (!(digits.empty() && c == '0')) digits += c;  // drop leading zeros
-      if (seen_point) --exponent;
-      if (digits.size() > 40) throw bad("has too many digits");
-    } else if (c == '.' && !seen_point) {
-      seen_point = true;
-    } else {
+  std::int64_t ns = 0;
+  const char* why = "is not a number of seconds";
+  switch (common::parse_seconds_ns(text, ns)) {
+    case common::SecondsResult::ok:
+      return ns;
+    case common::SecondsResult::not_a_number:
       break;
-    }
+    case common::SecondsResult::not_whole_ns:
+      why = "is not a whole number of nanoseconds";
+      break;
+    case common::SecondsResult::out_of_range:
+      why = "is too large";
+      break;
   }
-  if (!seen_digit) throw bad("is not a number of seconds");
-  if (i < s.size()) {
-    if (s[i] != 'e' && s[i] != 'E') throw bad("is not a number of seconds");
-    std::string_view e = s.substr(i + 1);
-    if (!e.empty() && e.front() == '+') e.remove_prefix(1);
-    int exp10 = 0;
-    auto [end, ec] = std::from_chars(e.data(), e.data() + e.size(), exp10);
-    if (e.empty() || ec != std::errc() || end != e.data() + e.size() || exp10 > 100 || exp10 < -100)
-      throw bad("is not a number of seconds");
-    exponent += exp10;
-  }
-  if (digits.empty()) return 0;
-  exponent += 9;  // to nanoseconds
-  while (exponent < 0) {
-    if (digits.back() != '0') throw bad("is not a whole number of nanoseconds");
-    digits.pop_back();
-    ++exponent;
-    if (digits.empty()) return 0;
-  }
-  if (digits.size() + static_cast<std::size_t>(exponent) > 19) throw bad("is too large");
-  digits.append(static_cast<std::size_t>(exponent), '0');
-  std::uint64_t mag = 0;
-  auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), mag);
-  (void)end;
-  if (ec != std::errc() ||
-      mag > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()))
-    throw bad("is too large");
-  return negative ? -static_cast<std::int64_t>(mag) : static_cast<std::int64_t>(mag);
+  throw UsageError(what + ": \"" + std::string(text) + "\" " + why);
 }
 
 // A DefaultExperiment value (read as a double) to ns, through its shortest decimal text, which
 // is what the XML said ("0.001" reads back as "0.001").
 std::int64_t seconds_ns(double seconds, const std::string& what) {
-  char buf[32];
-  auto r = std::to_chars(buf, buf + sizeof buf, seconds);
-  return parse_seconds_ns(std::string_view(buf, static_cast<std::size_t>(r.ptr - buf)), what);
-}
-
-double to_seconds(std::int64_t ns) {
-  return static_cast<double>(ns) / 1e9;
-}
-
-std::string shortest(double d) {
-  char buf[32];
-  auto r = std::to_chars(buf, buf + sizeof buf, d);
-  return std::string(buf, r.ptr);
+  return parse_seconds_ns(common::number_text(seconds), what);
 }
 
 spdlog::level::level_enum level_of(fmi2Status s) {
@@ -280,7 +229,7 @@ int simulate(const SimulateOptions& o) {
         log->log(level_of(m.status), "[{}] {}: {}", m.instance, m.category, m.text);
     };
     FmuInstance instance(fmu, md.model_identifier, sink, debug);
-    instance.setup_experiment(to_seconds(t0), to_seconds(stop), md.tolerance);
+    instance.setup_experiment(common::seconds(t0), common::seconds(stop), md.tolerance);
     for (const auto& s : starts) {
       try {
         instance.set_from_text(*s.var, s.value);
@@ -296,13 +245,13 @@ int simulate(const SimulateOptions& o) {
     for (std::int64_t n = 1; n <= total; ++n) {
       const std::int64_t next = n <= full_steps ? t0 + n * h : stop;
       const std::int64_t step = next - t;
-      fmi2Status s = instance.do_step(to_seconds(t), to_seconds(step));
+      fmi2Status s = instance.do_step(common::seconds(t), common::seconds(step));
       if (s == fmi2Discard) {
         auto terminated = instance.terminated_status();
         auto last = instance.last_successful_time();
         std::string when = "at t=" + format_time_ns(t) + " s";
-        std::string last_text =
-            "last successful time " + (last ? shortest(*last) + " s" : std::string("unknown"));
+        std::string last_text = "last successful time " +
+                                (last ? common::number_text(*last) + " s" : std::string("unknown"));
         if (terminated.value_or(false)) {
           fmt::print(stderr, "{} returned fmi2Discard {}: terminated by the FMU ({})\n", fmu_name,
                      when, last_text);

@@ -18,14 +18,13 @@
 #include "lifeline.h"
 #include "protocol.h"
 #include "raii.h"
+#include "seconds.h"
 
 namespace lifeline::dds {
 
 namespace {
 
-double seconds(std::int64_t ns) {
-  return static_cast<double>(ns) / 1e9;  // as the master computes it, so both agree bit for bit
-}
+using common::seconds;  // as the master computes it, so both agree bit for bit
 
 std::vector<fmi2ValueReference> vrs(const dds_sequence_unsigned_long& s) {
   return {s._buffer, s._buffer + s._length};

@@ -22,11 +22,12 @@
 
 #include "allocation_counter.h"
 #include "result_writer.h"
+#include "seconds.h"
 
 using lifeline::testing::allocation_count;
 
 namespace fs = std::filesystem;
-using lifeline::master::format_time_ns;
+using lifeline::common::format_time_ns;
 using lifeline::master::ResultWriter;
 
 namespace {
@@ -65,25 +66,6 @@ std::uint64_t bits(double d) {
 }
 
 }  // namespace
-
-TEST(FormatTime, ExactDecimalSeconds) {
-  EXPECT_EQ(format_time_ns(0), "0");
-  EXPECT_EQ(format_time_ns(10'000'000), "0.01");
-  EXPECT_EQ(format_time_ns(1'250'000'000), "1.25");
-  EXPECT_EQ(format_time_ns(-500'000'000), "-0.5");
-  EXPECT_EQ(format_time_ns(1), "0.000000001");
-  EXPECT_EQ(format_time_ns(-1), "-0.000000001");
-  EXPECT_EQ(format_time_ns(3'000'000'000), "3");
-  EXPECT_EQ(format_time_ns(100'000'000'000), "100");
-  EXPECT_EQ(format_time_ns(123'456'789'012), "123.456789012");
-  EXPECT_EQ(format_time_ns(std::numeric_limits<std::int64_t>::max()), "9223372036.854775807");
-  EXPECT_EQ(format_time_ns(std::numeric_limits<std::int64_t>::min()), "-9223372036.854775808");
-  // A run of 0.1 s steps never drifts: step n is exactly n/10 s.
-  for (std::int64_t n = 0; n <= 100000; n += 7) {
-    std::string s = format_time_ns(n * 100'000'000);
-    EXPECT_EQ(std::strtod(s.c_str(), nullptr), static_cast<double>(n) / 10) << s;
-  }
-}
 
 TEST(ResultWriter, HeaderAndRows) {
   TempDir dir;

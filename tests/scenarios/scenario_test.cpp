@@ -1020,64 +1020,6 @@ TEST_F(ScenarioTest, NeverCrashesOnMangledInput) {
   }
 }
 
-// ---- Exact seconds ------------------------------------------------------------------------
-
-TEST(ParseSecondsNs, ExactDecimals) {
-  const auto ns = [](const std::string& text) {
-    std::int64_t value = -12345;
-    EXPECT_TRUE(parse_seconds_ns(text, value)) << text;
-    return value;
-  };
-  EXPECT_EQ(ns("0.01"), 10'000'000);
-  EXPECT_EQ(ns("1e-3"), 1'000'000);
-  EXPECT_EQ(ns("120"), 120'000'000'000);
-  EXPECT_EQ(ns("0"), 0);
-  EXPECT_EQ(ns("-0"), 0);
-  EXPECT_EQ(ns("0e99999999999999999999"), 0);
-  EXPECT_EQ(ns("1e-9"), 1);
-  EXPECT_EQ(ns("100e-11"), 1);
-  EXPECT_EQ(ns("+1.5E+2"), 150'000'000'000);
-  EXPECT_EQ(ns(".5"), 500'000'000);
-  EXPECT_EQ(ns("5."), 5'000'000'000);
-  EXPECT_EQ(ns("-2.25"), -2'250'000'000);
-  EXPECT_EQ(ns("0.000000001000"), 1);
-  EXPECT_EQ(ns("000180.000"), 180'000'000'000);
-  EXPECT_EQ(ns("9223372036.854775807"), 9'223'372'036'854'775'807);
-  EXPECT_EQ(ns("-9223372036.854775808"), -9'223'372'036'854'775'807 - 1);
-}
-
-TEST(ParseSecondsNs, RejectsWhatIsNotAWholeNanosecondNumber) {
-  for (const char* text : {"1.0000000001",
-                           "abc",
-                           "1e30",
-                           "9223372036.854775808",
-                           "-9223372036.854775809",
-                           "1e99999999999999999999",
-                           "1e-10",
-                           "",
-                           ".",
-                           "-",
-                           "+",
-                           "1e",
-                           "1e+",
-                           "e5",
-                           "1.2.3",
-                           " 1",
-                           "1 ",
-                           "0x10",
-                           "1_000",
-                           "inf",
-                           "nan",
-                           "1s",
-                           "--1",
-                           "1,5",
-                           "0.00000000000000000000000000000000000000001"}) {
-    std::int64_t value = -12345;
-    EXPECT_FALSE(parse_seconds_ns(text, value)) << text;
-    EXPECT_EQ(value, -12345) << text;  // left alone
-  }
-}
-
 }  // namespace
 }  // namespace lifeline::master
 
