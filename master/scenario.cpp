@@ -537,7 +537,7 @@ void Loader::read_components(const Value& v) {
     // A component the extended scenario has: without `fmu`, this spec tunes it (its rate,
     // parameters merged by name); with one, it replaces it.
     const auto inherited = std::find_if(s_.components.begin(), s_.components.end(),
-                                        [&](const ComponentSpec& b) { return b.name == name; });
+                                        [&](const ComponentSpec& b) { return b.name == c.name; });
     if (inherited != s_.components.end() && !f.get("fmu")) {
       if (const Value* rate = f.get("rate")) inherited->rate = positive_integer(*rate);
       if (const Value* parameters = f.get("parameters"); present(parameters))
@@ -547,7 +547,7 @@ void Loader::read_components(const Value& v) {
             fail(pvalue.mark, pvalue.field,
                  "expected a scalar value (string, number or bool), got " + got(pvalue.node));
           std::erase_if(inherited->parameters,
-                        [&](const ParameterValue& p) { return p.name == pname; });
+                        [&pname = pname](const ParameterValue& p) { return p.name == pname; });
           inherited->parameters.push_back(
               ParameterValue{pname, pvalue.node.Scalar(), pvalue.key_mark, pvalue.mark});
         }

@@ -9,6 +9,7 @@ packages=(
   zip unzip
   libegl-dev libopengl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri libstb-dev ffmpeg
   libx11-dev xvfb
+  clang-tidy  # tools/lint
 )
 missing=()
 for p in "${packages[@]}"; do

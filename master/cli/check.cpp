@@ -13,6 +13,39 @@
 
 namespace lifeline::cli {
 
+namespace {
+
+// Exit status 0 if the scenario is valid, 2 if not (the first problem printed).
+int check(const std::string& file) {
+  std::error_code ec;
+  const auto tmp =
+      std::filesystem::temp_directory_path() / ("lifeline-check-" + std::to_string(::getpid()));
+  int exit_code = 2;
+  try {
+    const master::Scenario scenario = master::load_scenario(file);
+    std::filesystem::create_directories(tmp);
+    master::Plan plan = prepare_plan(scenario, tmp / "drill.script");
+    const auto comparisons = master::plan_comparisons(scenario, plan);
+    auto log = spdlog::default_logger();
+    master::CoSimulation sim(scenario, plan, fmu_log_sink(log));
+    sim.initialize();
+    std::string order;
+    for (int c : plan.order) order += (order.empty() ? "" : ", ") + plan.components[c].name;
+    std::printf(
+        "%s: valid: %zu components, %zu connections, %zu recorded columns; "
+        "Gauss-Seidel order: %s\n",
+        file.c_str(), plan.components.size(), plan.links.size(), plan.recorded.size(),
+        order.c_str());
+    exit_code = 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+  }
+  std::filesystem::remove_all(tmp, ec);
+  return exit_code;
+}
+
+}  // namespace
+
 void add_check_command(CLI::App& app, int& exit_code) {
   auto* cmd = app.add_subcommand(
       "check",
@@ -20,32 +53,7 @@ void add_check_command(CLI::App& app, int& exit_code) {
       "drill and metrics, and the components' initialisation. Exit status 0 if valid, 2 if not.");
   auto file = std::make_shared<std::string>();
   cmd->add_option("FILE", *file, "scenario file (YAML)")->required();
-  cmd->callback([file, &exit_code] {
-    std::error_code ec;
-    const auto tmp =
-        std::filesystem::temp_directory_path() / ("lifeline-check-" + std::to_string(::getpid()));
-    try {
-      const master::Scenario scenario = master::load_scenario(*file);
-      std::filesystem::create_directories(tmp);
-      master::Plan plan = prepare_plan(scenario, tmp / "drill.script");
-      const auto comparisons = master::plan_comparisons(scenario, plan);
-      auto log = spdlog::default_logger();
-      master::CoSimulation sim(scenario, plan, fmu_log_sink(log));
-      sim.initialize();
-      std::string order;
-      for (int c : plan.order) order += (order.empty() ? "" : ", ") + plan.components[c].name;
-      std::printf(
-          "%s: valid: %zu components, %zu connections, %zu recorded columns; "
-          "Gauss-Seidel order: %s\n",
-          file->c_str(), plan.components.size(), plan.links.size(), plan.recorded.size(),
-          order.c_str());
-      exit_code = 0;
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "error: %s\n", e.what());
-      exit_code = 2;
-    }
-    std::filesystem::remove_all(tmp, ec);
-  });
+  cmd->callback([file, &exit_code] { exit_code = check(*file); });
 }
 
 }  // namespace lifeline::cli

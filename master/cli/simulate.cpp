@@ -38,20 +38,13 @@ struct UsageError : std::runtime_error {
 
 // Decimal seconds ("0.001", "-0.5", "2", "1e-3") to exact integer nanoseconds.
 std::int64_t parse_seconds_ns(std::string_view text, const std::string& what) {
+  using common::SecondsResult;
   std::int64_t ns = 0;
-  const char* why = "is not a number of seconds";
-  switch (common::parse_seconds_ns(text, ns)) {
-    case common::SecondsResult::ok:
-      return ns;
-    case common::SecondsResult::not_a_number:
-      break;
-    case common::SecondsResult::not_whole_ns:
-      why = "is not a whole number of nanoseconds";
-      break;
-    case common::SecondsResult::out_of_range:
-      why = "is too large";
-      break;
-  }
+  const SecondsResult r = common::parse_seconds_ns(text, ns);
+  if (r == SecondsResult::ok) return ns;
+  const char* why = r == SecondsResult::not_whole_ns   ? "is not a whole number of nanoseconds"
+                    : r == SecondsResult::out_of_range ? "is too large"
+                                                       : "is not a number of seconds";
   throw UsageError(what + ": \"" + std::string(text) + "\" " + why);
 }
 
@@ -126,17 +119,120 @@ struct Recorder {
   }
 };
 
-int simulate(const SimulateOptions& o) {
+std::shared_ptr<spdlog::logger> make_logger(const std::string& level) {
   auto log = std::make_shared<spdlog::logger>(
       "lifeline", std::make_shared<spdlog::sinks::stderr_color_sink_mt>());
   log->set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
-  const bool debug = o.log_level == "debug";
-  log->set_level(debug                      ? spdlog::level::debug
-                 : o.log_level == "warning" ? spdlog::level::warn
-                 : o.log_level == "error"   ? spdlog::level::err
-                                            : spdlog::level::info);
+  log->set_level(level == "debug"     ? spdlog::level::debug
+                 : level == "warning" ? spdlog::level::warn
+                 : level == "error"   ? spdlog::level::err
+                                      : spdlog::level::info);
   spdlog::set_default_logger(log);
+  return log;
+}
 
+// A --start NAME=VALUE, resolved to its variable.
+struct Start {
+  const ScalarVariable* var;
+  std::string text, value;
+};
+
+// The run asked for: the options, else the FMU's DefaultExperiment, on the ns grid.
+struct Experiment {
+  std::int64_t t0 = 0, stop = 0, h = 0;
+  std::vector<Start> starts;
+};
+
+// The option's time if it is given, else the DefaultExperiment attribute's, else none.
+std::optional<std::int64_t> experiment_time(const std::string& option_text, const char* option,
+                                            const std::optional<double>& attribute,
+                                            const char* attribute_name) {
+  if (!option_text.empty()) return parse_seconds_ns(option_text, option);
+  if (attribute) return seconds_ns(*attribute, std::string("DefaultExperiment ") + attribute_name);
+  return std::nullopt;
+}
+
+// Throws UsageError for an option that does not make a run of this FMU.
+Experiment read_experiment(const SimulateOptions& o, const ModelDescription& md,
+                           const std::string& fmu_name) {
+  Experiment x;
+  x.t0 = experiment_time(o.start_time, "--start-time", md.start_time, "startTime").value_or(0);
+  const auto stop = experiment_time(o.stop_time, "--stop-time", md.stop_time, "stopTime");
+  if (!stop)
+    throw UsageError("no --stop-time given and " + fmu_name + " has no DefaultExperiment stopTime");
+  const auto h = experiment_time(o.step_size, "--step-size", md.step_size, "stepSize");
+  if (!h)
+    throw UsageError("no --step-size given and " + fmu_name + " has no DefaultExperiment stepSize");
+  x.stop = *stop;
+  x.h = *h;
+  if (x.h <= 0) throw UsageError("the step size must be positive");
+  if (x.stop <= x.t0)
+    throw UsageError("the stop time (" + format_time_ns(x.stop) +
+                     " s) must be after the start time (" + format_time_ns(x.t0) + " s)");
+  for (const auto& s : o.starts) {
+    auto eq = s.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw UsageError("--start: expected NAME=VALUE, got \"" + s + "\"");
+    Start st{md.find(std::string_view(s).substr(0, eq)), s, s.substr(eq + 1)};
+    if (!st.var)
+      throw UsageError("--start: " + fmu_name + " has no variable '" + s.substr(0, eq) + "'");
+    x.starts.push_back(std::move(st));
+  }
+  return x;
+}
+
+// The FMU's messages, at the level of their status, with their category.
+FmuLogSink log_sink(const std::shared_ptr<spdlog::logger>& log) {
+  return [log](const FmuLogMessage& m) {
+    if (m.category.empty())
+      log->log(level_of(m.status), "[{}] {}", m.instance, m.text);
+    else
+      log->log(level_of(m.status), "[{}] {}: {}", m.instance, m.category, m.text);
+  };
+}
+
+// What a discarded step means without rollback: the FMU asked to stop (0), or the run cannot
+// go on (2). Says which on stderr.
+int discarded(FmuInstance& instance, const std::string& fmu_name, std::int64_t t) {
+  auto terminated = instance.terminated_status();
+  auto last = instance.last_successful_time();
+  std::string when = "at t=" + format_time_ns(t) + " s";
+  std::string last_text =
+      "last successful time " + (last ? common::number_text(*last) + " s" : std::string("unknown"));
+  if (terminated.value_or(false)) {
+    fmt::print(stderr, "{} returned fmi2Discard {}: terminated by the FMU ({})\n", fmu_name, when,
+               last_text);
+    return 0;
+  }
+  fmt::print(stderr,
+             "lifeline simulate: error: {} returned fmi2Discard {}: discarded the step "
+             "and cannot roll back ({}; fixed-step simulation without rollback)\n",
+             fmu_name, when, last_text);
+  return 2;
+}
+
+// Steps from x.t0 to x.stop, the last step shortened to end there when it does not fit (the
+// caller checked that the FMU allows it), recording after each; t is where the run got to.
+// Returns the exit code; throws for an FMU error.
+int run_steps(FmuInstance& instance, const Experiment& x, const std::string& fmu_name,
+              Recorder& recorder, ResultWriter& out, std::int64_t& t, std::int64_t& steps) {
+  const std::int64_t span = x.stop - x.t0;
+  const std::int64_t full_steps = span / x.h, remainder = span % x.h;
+  const std::int64_t total = full_steps + (remainder != 0 ? 1 : 0);
+  for (std::int64_t n = 1; n <= total; ++n) {
+    const std::int64_t next = n <= full_steps ? x.t0 + n * x.h : x.stop;
+    const std::int64_t step = next - t;
+    fmi2Status s = instance.do_step(common::seconds(t), common::seconds(step));
+    if (s == fmi2Discard) return discarded(instance, fmu_name, t);
+    t = next;
+    ++steps;
+    recorder.record(instance, out, t);
+  }
+  return 0;
+}
+
+int simulate(const SimulateOptions& o) {
+  auto log = make_logger(o.log_level);
   auto error = [&](const std::string& message) {
     fmt::print(stderr, "lifeline simulate: error: {}\n", message);
     return 1;
@@ -151,53 +247,17 @@ int simulate(const SimulateOptions& o) {
   const auto& md = fmu->description();
   const std::string fmu_name = "FMU '" + md.model_name + "'";
 
-  std::int64_t t0 = 0, stop = 0, h = 0;
-  struct Start {
-    const ScalarVariable* var;
-    std::string text, value;
-  };
-  std::vector<Start> starts;
+  Experiment x;
   try {
-    if (!o.start_time.empty())
-      t0 = parse_seconds_ns(o.start_time, "--start-time");
-    else if (md.start_time)
-      t0 = seconds_ns(*md.start_time, "DefaultExperiment startTime");
-    if (!o.stop_time.empty())
-      stop = parse_seconds_ns(o.stop_time, "--stop-time");
-    else if (md.stop_time)
-      stop = seconds_ns(*md.stop_time, "DefaultExperiment stopTime");
-    else
-      throw UsageError("no --stop-time given and " + fmu_name +
-                       " has no DefaultExperiment stopTime");
-    if (!o.step_size.empty())
-      h = parse_seconds_ns(o.step_size, "--step-size");
-    else if (md.step_size)
-      h = seconds_ns(*md.step_size, "DefaultExperiment stepSize");
-    else
-      throw UsageError("no --step-size given and " + fmu_name +
-                       " has no DefaultExperiment stepSize");
-    if (h <= 0) throw UsageError("the step size must be positive");
-    if (stop <= t0)
-      throw UsageError("the stop time (" + format_time_ns(stop) +
-                       " s) must be after the start time (" + format_time_ns(t0) + " s)");
-    for (const auto& s : o.starts) {
-      auto eq = s.find('=');
-      if (eq == std::string::npos || eq == 0)
-        throw UsageError("--start: expected NAME=VALUE, got \"" + s + "\"");
-      Start st{md.find(std::string_view(s).substr(0, eq)), s, s.substr(eq + 1)};
-      if (!st.var)
-        throw UsageError("--start: " + fmu_name + " has no variable '" + s.substr(0, eq) + "'");
-      starts.push_back(std::move(st));
-    }
+    x = read_experiment(o, md, fmu_name);
   } catch (const std::exception& e) {
     return error(e.what());
   }
   std::int64_t span = 0;
-  if (__builtin_sub_overflow(stop, t0, &span)) return error("the time span is too large");
-  const std::int64_t full_steps = span / h, remainder = span % h;
-  if (remainder != 0 && !md.can_handle_variable_step)
-    return error("the run from " + format_time_ns(t0) + " s to " + format_time_ns(stop) +
-                 " s is not a whole number of steps of " + format_time_ns(h) + " s, and " +
+  if (__builtin_sub_overflow(x.stop, x.t0, &span)) return error("the time span is too large");
+  if (span % x.h != 0 && !md.can_handle_variable_step)
+    return error("the run from " + format_time_ns(x.t0) + " s to " + format_time_ns(x.stop) +
+                 " s is not a whole number of steps of " + format_time_ns(x.h) + " s, and " +
                  fmu_name +
                  " cannot change its step size (canHandleVariableCommunicationStepSize is "
                  "false): choose a stop time or step size that fits");
@@ -211,26 +271,12 @@ int simulate(const SimulateOptions& o) {
   }
 
   const auto wall_start = std::chrono::steady_clock::now();
-  std::int64_t steps = 0, t = t0;
+  std::int64_t steps = 0, t = x.t0;
   int exit_code = 0;
-  auto summary = [&] {
-    double wall =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-    fmt::print(
-        "{}: {} steps of {} s, simulated {} s to {} s in {:.3g} s wall time; {} rows in {}\n",
-        md.model_identifier, steps, format_time_ns(h), format_time_ns(t0), format_time_ns(t), wall,
-        out->rows(), o.output_file);
-  };
   try {
-    auto sink = [log](const FmuLogMessage& m) {
-      if (m.category.empty())
-        log->log(level_of(m.status), "[{}] {}", m.instance, m.text);
-      else
-        log->log(level_of(m.status), "[{}] {}: {}", m.instance, m.category, m.text);
-    };
-    FmuInstance instance(fmu, md.model_identifier, sink, debug);
-    instance.setup_experiment(common::seconds(t0), common::seconds(stop), md.tolerance);
-    for (const auto& s : starts) {
+    FmuInstance instance(fmu, md.model_identifier, log_sink(log), o.log_level == "debug");
+    instance.setup_experiment(common::seconds(x.t0), common::seconds(x.stop), md.tolerance);
+    for (const auto& s : x.starts) {
       try {
         instance.set_from_text(*s.var, s.value);
       } catch (const std::exception& e) {
@@ -239,36 +285,8 @@ int simulate(const SimulateOptions& o) {
     }
     instance.enter_initialization_mode();
     instance.exit_initialization_mode();
-    recorder.record(instance, *out, t0);
-
-    const std::int64_t total = full_steps + (remainder != 0 ? 1 : 0);
-    for (std::int64_t n = 1; n <= total; ++n) {
-      const std::int64_t next = n <= full_steps ? t0 + n * h : stop;
-      const std::int64_t step = next - t;
-      fmi2Status s = instance.do_step(common::seconds(t), common::seconds(step));
-      if (s == fmi2Discard) {
-        auto terminated = instance.terminated_status();
-        auto last = instance.last_successful_time();
-        std::string when = "at t=" + format_time_ns(t) + " s";
-        std::string last_text = "last successful time " +
-                                (last ? common::number_text(*last) + " s" : std::string("unknown"));
-        if (terminated.value_or(false)) {
-          fmt::print(stderr, "{} returned fmi2Discard {}: terminated by the FMU ({})\n", fmu_name,
-                     when, last_text);
-          exit_code = 0;
-        } else {
-          fmt::print(stderr,
-                     "lifeline simulate: error: {} returned fmi2Discard {}: discarded the step "
-                     "and cannot roll back ({}; fixed-step simulation without rollback)\n",
-                     fmu_name, when, last_text);
-          exit_code = 2;
-        }
-        break;
-      }
-      t = next;
-      ++steps;
-      recorder.record(instance, *out, t);
-    }
+    recorder.record(instance, *out, x.t0);
+    exit_code = run_steps(instance, x, fmu_name, recorder, *out, t, steps);
   } catch (const std::exception& e) {
     error(e.what());
     if (out->rows() > 0)
@@ -276,7 +294,14 @@ int simulate(const SimulateOptions& o) {
                  format_time_ns(t), o.output_file);
     exit_code = 1;
   }
-  if (out->rows() > 0) summary();  // nothing to sum up if it failed before the first row
+  if (out->rows() > 0) {  // nothing to sum up if it failed before the first row
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    fmt::print(
+        "{}: {} steps of {} s, simulated {} s to {} s in {:.3g} s wall time; {} rows in {}\n",
+        md.model_identifier, steps, format_time_ns(x.h), format_time_ns(x.t0), format_time_ns(t),
+        wall, out->rows(), o.output_file);
+  }
   return exit_code;
 }
 
