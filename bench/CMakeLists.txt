@@ -11,6 +11,7 @@ add_dependencies(macro_step_bench body_dynamics_fmu panel_logic_fmu devices_fmu)
 add_executable(body_reference_bench body_reference_bench.cpp)
 target_link_libraries(body_reference_bench PRIVATE benchmark::benchmark body_reference_model
                       body_dynamics_model panel_logic_model lifeline_warnings)
+target_include_directories(body_reference_bench PRIVATE ${CMAKE_SOURCE_DIR}/tests/common)
 
 # A distributed macro-step (1 to 5 nodes) against a bare DDS round trip (ddsperf ping-pong) on
 # the same loopback configuration. A plain program (its own percentiles), not in ctest.

@@ -12,8 +12,8 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
-#include <numbers>
 
+#include "attitude_hold_loop.h"
 #include "body_dynamics.h"
 #include "body_reference.h"
 #include "panel_logic.h"
@@ -26,32 +26,12 @@ namespace {
 constexpr double kTick = 0.01;
 constexpr long kTicks = 6000;
 
-bd::Parameters tumbling_body() {
-  bd::Parameters body;
-  const double deg = std::numbers::pi / 180.0;
-  body.omega0 = {10.0 * deg, 10.0 * deg, 0.0};
-  body.q0 = bd::Quat(Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, -1, 2).normalized()));
-  return body;
-}
+using lifeline::testing::tumbling_body;
 
 template <class StepBody>
 void tumble_arrest(const bd::Parameters& body, StepBody&& step_body) {
-  const pl::Parameters ctrl;
-  pl::State cs;
-  bd::State x = bd::initial_state(body);
-  for (long k = 0; k < kTicks; ++k) {
-    pl::Inputs u;
-    u.pwr_switch = 1.0;
-    u.aah_button = k < 20 ? 1.0 : 0.0;
-    u.r = x.r;
-    u.v = x.v;
-    u.q = x.q;
-    u.omega = x.omega;
-    const pl::Commands c = pl::commands(ctrl, cs, u);
-    pl::commit(ctrl, cs, u);
-    step_body(x, bd::Inputs{c.force, c.torque}, static_cast<double>(k) * kTick);
-  }
-  benchmark::DoNotOptimize(x);
+  benchmark::DoNotOptimize(lifeline::testing::run_attitude_hold(
+      body, kTicks, kTick, step_body, [](long, const pl::Commands&, const bd::State&) {}));
 }
 
 }  // namespace

@@ -26,16 +26,21 @@ constexpr sunindextype kStateSize = 13;
 
 using common::number_text;
 
-void pack(const State& s, sunrealtype* y) {
+// A state or its derivative, (r, v, q, omega), into y.
+void pack(const Vec3& r, const Vec3& v, const Quat& q, const Vec3& omega, sunrealtype* y) {
   for (int i = 0; i < 3; ++i) {
-    y[i] = s.r[i];
-    y[3 + i] = s.v[i];
-    y[10 + i] = s.omega[i];
+    y[i] = r[i];
+    y[3 + i] = v[i];
+    y[10 + i] = omega[i];
   }
-  y[6] = s.q.w();
-  y[7] = s.q.x();
-  y[8] = s.q.y();
-  y[9] = s.q.z();
+  y[6] = q.w();
+  y[7] = q.x();
+  y[8] = q.y();
+  y[9] = q.z();
+}
+
+void pack(const State& s, sunrealtype* y) {
+  pack(s.r, s.v, s.q, s.omega, y);
 }
 
 State unpack(const sunrealtype* y) {
@@ -48,15 +53,7 @@ State unpack(const sunrealtype* y) {
 }
 
 void pack(const Derivative& d, sunrealtype* y) {
-  for (int i = 0; i < 3; ++i) {
-    y[i] = d.r_dot[i];
-    y[3 + i] = d.v_dot[i];
-    y[10 + i] = d.omega_dot[i];
-  }
-  y[6] = d.q_dot.w();
-  y[7] = d.q_dot.x();
-  y[8] = d.q_dot.y();
-  y[9] = d.q_dot.z();
+  pack(d.r_dot, d.v_dot, d.q_dot, d.omega_dot, y);
 }
 
 // RAII for the SUNDIALS objects; each deleter is the library's own destructor.

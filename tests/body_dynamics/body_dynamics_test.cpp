@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "oracles.h"
+#include "thrown.h"
 
 namespace bd = lifeline::body_dynamics;
 using bd::Integrator;
@@ -698,12 +699,7 @@ TEST(Outputs, DerivativeIsEquationsEightAndNine) {
 // ---- 8. Validation -----------------------------------------------------------------------
 
 std::string rejection(const bd::Parameters& p) {
-  try {
-    bd::validate(p);
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
+  return lifeline::testing::message_of<std::invalid_argument>([&] { bd::validate(p); }, "");
 }
 
 TEST(Validate, AcceptsTheDefaultsAndAFlatBody) {

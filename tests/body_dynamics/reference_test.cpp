@@ -34,6 +34,7 @@
 
 #include "body_dynamics.h"
 #include "oracles.h"
+#include "thrown.h"
 
 // ---- Allocation counter over malloc itself -------------------------------------------------
 // CVODE is C: it allocates with malloc, not operator new. The executable's malloc/calloc/realloc
@@ -593,12 +594,7 @@ TEST(Reference, CvodeFailureThrowsWithTheFlagNameAndLeavesTheStateAlone) {
 }
 
 std::string rejection(const bd::ReferenceParameters& p) {
-  try {
-    bd::validate(p);
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "valid";
+  return lifeline::testing::message_of<std::invalid_argument>([&] { bd::validate(p); }, "valid");
 }
 
 TEST(Reference, ValidatesItsParametersByName) {

@@ -18,6 +18,7 @@
 #include "panel.h"
 #include "scene.h"
 #include "script.h"
+#include "thrown.h"
 
 namespace dv = lifeline::devices;
 namespace hd = lifeline::hand_dynamics;
@@ -26,22 +27,23 @@ using hd::Vec3;
 
 namespace {
 
-constexpr int kIndex = 1;
-
-// The index fingertip by forward kinematics alone, independent of the solver's own bookkeeping.
-Vec3 index_tip(const hd::HandModel& model, const JointVector& q) {
+// The hand at q by forward kinematics alone, independent of the solver's own bookkeeping.
+hd::HandData posed_at(const hd::HandModel& model, const JointVector& q) {
   hd::HandData d;
   d.q = q;
   hd::forward_kinematics(model, d);
-  const int distal = hd::finger_body(kIndex, 2);
-  return hd::body_point(d, distal, Vec3(hd::eva_glove_hand().fingers[1].phalanges[2].length, 0, 0));
+  return d;
+}
+
+constexpr int kIndex = 1;  // the finger the IK tests aim
+
+Vec3 index_tip(const hd::HandModel& model, const JointVector& q) {
+  const double length = hd::eva_glove_hand().fingers[1].phalanges[2].length;
+  return hd::body_point(posed_at(model, q), hd::finger_body(kIndex, 2), Vec3(length, 0, 0));
 }
 
 Vec3 index_direction(const hd::HandModel& model, const JointVector& q) {
-  hd::HandData d;
-  d.q = q;
-  hd::forward_kinematics(model, d);
-  return hd::body_rotation(d, hd::finger_body(kIndex, 2)).col(0);
+  return hd::body_rotation(posed_at(model, q), hd::finger_body(kIndex, 2)).col(0);
 }
 
 void expect_within_limits(const hd::HandModel& model, const JointVector& q) {
@@ -139,12 +141,8 @@ TEST(GestureScript, TargetsAreSmooth) {
 }
 
 std::string error_of(const std::string& text) {
-  try {
-    dv::parse_script(text, "g.txt");
-  } catch (const dv::ScriptError& e) {
-    return e.what();
-  }
-  return "parsed";
+  return lifeline::testing::message_of<dv::ScriptError>([&] { dv::parse_script(text, "g.txt"); },
+                                                        "parsed");
 }
 
 TEST(GestureScript, ErrorsNameTheLine) {
@@ -269,79 +267,78 @@ void report(const char* what, const Played& run) {
   std::printf("\n");
 }
 
-// Every reading but `targets` stays under the panel logic's 0.5 throughout.
-void expect_untouched(const Played& run, std::initializer_list<double R::*> targets) {
+// The script played for `seconds`, its readings' ranges printed as `what`.
+Played play_reported(const std::string& what, const std::string& text, double seconds) {
+  Played run = play(text, seconds);
+  report(what.c_str(), run);
+  return run;
+}
+
+constexpr double kMaxPenetration = 0.0015;  // m
+
+// Every reading but `targets` stays under the panel logic's 0.5 throughout, and the glove
+// never sinks into the panel deeper than kMaxPenetration.
+void expect_only_targets_moved(const Played& run, std::initializer_list<double R::*> targets) {
   for (int i = 0; i < 8; ++i) {
     if (std::find(targets.begin(), targets.end(), kAll[i]) != targets.end()) continue;
     EXPECT_LT(run.max(kAll[i], 0, 1e9), 0.5) << kNames[i];
     EXPECT_GT(run.min(kAll[i], 0, 1e9), -0.5) << kNames[i];
   }
+  EXPECT_LT(run.deepest, kMaxPenetration);
 }
 
-constexpr double kMaxPenetration = 0.0015;  // m
-
 TEST(GesturesOnThePanel, FlipPwrOnStaysOn) {
-  const Played run = play("0.2 right flip pwr_switch on\n", 2.5);
-  report("flip pwr on", run);
+  const Played run = play_reported("flip pwr on", "0.2 right flip pwr_switch on\n", 2.5);
   EXPECT_GE(run.at(1.8).pwr_switch, 0.5);
   EXPECT_GE(run.min(&R::pwr_switch, 1.8, 2.5), 0.95);  // the hand gone, the detent holds
-  expect_untouched(run, {&R::pwr_switch});
-  EXPECT_LT(run.deepest, kMaxPenetration);
+  expect_only_targets_moved(run, {&R::pwr_switch});
 }
 
 TEST(GesturesOnThePanel, FlipModeOnStaysOn) {
-  const Played run = play("0.2 right flip mode_switch on\n", 2.5);
-  report("flip mode on", run);
+  const Played run = play_reported("flip mode on", "0.2 right flip mode_switch on\n", 2.5);
   EXPECT_GE(run.min(&R::mode_switch, 1.8, 2.5), 0.95);
-  expect_untouched(run, {&R::mode_switch});
-  EXPECT_LT(run.deepest, kMaxPenetration);
+  expect_only_targets_moved(run, {&R::mode_switch});
 }
 
 TEST(GesturesOnThePanel, FlipOnThenOff) {
-  const Played run = play("0.2 right flip pwr_switch on\n2.0 right flip pwr_switch off\n", 4.0);
-  report("flip pwr on/off", run);
+  const Played run = play_reported(
+      "flip pwr on/off", "0.2 right flip pwr_switch on\n2.0 right flip pwr_switch off\n", 4.0);
   EXPECT_GE(run.min(&R::pwr_switch, 1.8, 2.8), 0.95);
   EXPECT_LE(run.max(&R::pwr_switch, 3.6, 4.0), 0.05);
-  expect_untouched(run, {&R::pwr_switch});
-  EXPECT_LT(run.deepest, kMaxPenetration);
+  expect_only_targets_moved(run, {&R::pwr_switch});
 }
 
 TEST(GesturesOnThePanel, PressRtrn) {
   // Reach 0.2-1.0, in 1.0-1.3, hold 1.3-1.6, out 1.6-1.9.
-  const Played run = play("0.2 right press rtrn_button for 0.3\n", 2.5);
-  report("press rtrn", run);
+  const Played run = play_reported("press rtrn", "0.2 right press rtrn_button for 0.3\n", 2.5);
   EXPECT_GT(run.min(&R::rtrn_button, 1.3, 1.6), 0.5);
   EXPECT_LT(run.max(&R::rtrn_button, 2.0, 2.5), 0.05);
-  expect_untouched(run, {&R::rtrn_button});
-  EXPECT_LT(run.deepest, kMaxPenetration);
+  expect_only_targets_moved(run, {&R::rtrn_button});
 }
 
 TEST(GesturesOnThePanel, PressAah) {
-  const Played run = play("0.2 right press aah_button for 0.3\n", 2.5);
-  report("press aah", run);
+  const Played run = play_reported("press aah", "0.2 right press aah_button for 0.3\n", 2.5);
   EXPECT_GT(run.min(&R::aah_button, 1.3, 1.6), 0.5);
   EXPECT_LT(run.max(&R::aah_button, 2.0, 2.5), 0.05);
   // The grip the cap sits on tilts under the press (joy.z); it is the panel's spring, not the
   // gesture's aim, and it springs back.
-  expect_untouched(run, {&R::aah_button, &R::joy_z});
+  expect_only_targets_moved(run, {&R::aah_button, &R::joy_z});
   EXPECT_NEAR(run.at(2.5).joy_z, 0.0, 0.05);
-  EXPECT_LT(run.deepest, kMaxPenetration);
 }
 
 // SAFER's hand controller has the joystick for the right hand and the switches for the left:
 // the left hand flips PWR and MODE and presses RTRN, each staying set (or springing back) once
 // the hand is gone, and nothing else moves.
 TEST(GesturesOnThePanel, LeftHandWorksTheSwitchesAndRtrn) {
-  const Played run = play(
+  const Played run = play_reported(
+      "left hand",
       "0.2 left flip pwr_switch on\n2.0 left flip mode_switch on\n4.0 left press rtrn_button\n",
       6.5);
-  report("left hand", run);
   EXPECT_GE(run.min(&R::pwr_switch, 1.8, 6.5), 0.95);
   EXPECT_GE(run.min(&R::mode_switch, 3.6, 6.5), 0.95);
   EXPECT_GT(run.min(&R::rtrn_button, 5.1, 5.4), 0.5);
   EXPECT_LT(run.max(&R::rtrn_button, 5.9, 6.5), 0.05);
-  expect_untouched(run, {&R::pwr_switch, &R::mode_switch, &R::rtrn_button});
-  EXPECT_LT(run.deepest, kMaxPenetration);
+  expect_only_targets_moved(run, {&R::pwr_switch, &R::mode_switch, &R::rtrn_button});
 }
 
 struct Deflection {
@@ -361,15 +358,14 @@ TEST_P(GraspAndDeflect, TakesTheAxisOverAndReturns) {
   const std::string text = "0.2 right grasp joystick\n1.6 right deflect " + std::string(d.axis) +
                            " " + std::to_string(d.value) + "\n2.4 right deflect " + d.axis +
                            " 0\n3.0 right release\n";
-  const Played run = play(text, 4.8);
-  report((std::string("deflect ") + d.axis + (d.value > 0 ? " +" : " -")).c_str(), run);
+  const Played run =
+      play_reported(std::string("deflect ") + d.axis + (d.value > 0 ? " +" : " -"), text, 4.8);
   if (d.value > 0)
     EXPECT_GT(run.min(d.reading, 2.1, 2.4), 0.75);
   else
     EXPECT_LT(run.max(d.reading, 2.1, 2.4), -0.75);
   EXPECT_NEAR(run.at(4.8).*d.reading, 0.0, 0.05);
-  expect_untouched(run, {d.reading});
-  EXPECT_LT(run.deepest, kMaxPenetration);
+  expect_only_targets_moved(run, {d.reading});
 }
 
 // The squeeze is a force: held at rest, the thumb's and the little finger's tips each press
@@ -426,8 +422,7 @@ TEST_P(PushJoystick, TakesTheAxisOverForTheHoldAndReturns) {
   const PushCase& c = GetParam();
   const std::string text =
       "0.2 right push joystick " + std::string(c.axis) + " " + c.sign + " for 1.0\n";
-  const Played run = play(text, 3.4);
-  report((std::string("push ") + c.axis + " " + c.sign).c_str(), run);
+  const Played run = play_reported(std::string("push ") + c.axis + " " + c.sign, text, 3.4);
   std::printf("  held 1.3-2.3 s: [%.2f, %.2f], at 2.9 s %.3f, at 3.4 s %.3f\n",
               run.min(c.reading, 1.3, 2.3), run.max(c.reading, 1.3, 2.3), run.at(2.9).*c.reading,
               run.at(3.4).*c.reading);
@@ -436,8 +431,7 @@ TEST_P(PushJoystick, TakesTheAxisOverForTheHoldAndReturns) {
   EXPECT_GT(sign > 0 ? run.min(c.reading, 1.35, 2.3) : -run.max(c.reading, 1.35, 2.3), 0.9);
   EXPECT_LT(std::abs(run.at(3.4).*c.reading), 0.05);
   EXPECT_LT(std::max(run.max(c.reading, 2.9, 3.4), -run.min(c.reading, 2.9, 3.4)), 0.2);
-  expect_untouched(run, {c.reading});
-  EXPECT_LT(run.deepest, kMaxPenetration);
+  expect_only_targets_moved(run, {c.reading});
 }
 
 INSTANTIATE_TEST_SUITE_P(Axes, PushJoystick,

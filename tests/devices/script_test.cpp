@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "allocation_counter.h"
+#include "thrown.h"
 
 #include <unistd.h>
 #include <algorithm>
@@ -28,12 +29,8 @@ double at(const dv::PanelReadings& r, Reading which) {
 
 // The message of the ScriptError that parsing text throws, or "parsed".
 std::string error_of(const std::string& text, const std::string& source = "drill.txt") {
-  try {
-    dv::parse_script(text, source);
-  } catch (const dv::ScriptError& e) {
-    return e.what();
-  }
-  return "parsed";
+  return lifeline::testing::message_of<dv::ScriptError>([&] { dv::parse_script(text, source); },
+                                                        "parsed");
 }
 
 constexpr const char* kValidNames =

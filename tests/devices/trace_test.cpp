@@ -8,6 +8,7 @@
 
 #include "allocation_counter.h"
 #include "scratch_dir.h"
+#include "thrown.h"
 
 #include <algorithm>
 #include <bit>
@@ -72,12 +73,8 @@ double slot_of(const dv::OperatorPose& p, int s) {
 }
 
 std::string error_of(const std::string& text, const std::string& source = "trace.csv") {
-  try {
-    dv::Trace::parse(text, source, dv::figure2_mapping());
-  } catch (const dv::TraceError& e) {
-    return e.what();
-  }
-  return "parsed";
+  return lifeline::testing::message_of<dv::TraceError>(
+      [&] { dv::Trace::parse(text, source, dv::figure2_mapping()); }, "parsed");
 }
 
 // ---- Column sets -----------------------------------------------------------------------------

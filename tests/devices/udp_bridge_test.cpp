@@ -26,6 +26,8 @@
 #include <thread>
 #include <vector>
 
+#include "thrown.h"
+
 namespace dv = lifeline::devices;
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
@@ -63,12 +65,7 @@ bool deliver(dv::UdpBridge& bridge, dv::UdpSender& sender, const dv::Packet& p) 
 }
 
 std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::runtime_error& e) {
-    return e.what();
-  }
-  return "no error";
+  return lifeline::testing::message_of<std::runtime_error>(f, "no error");
 }
 
 // ---- Binding ----------------------------------------------------------------------------------

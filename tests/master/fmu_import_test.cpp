@@ -14,8 +14,11 @@
 #include <vector>
 
 #include "fmu.h"
+#include "scratch_dir.h"
+#include "thrown.h"
 
 namespace fs = std::filesystem;
+using lifeline::testing::TempDir;
 using namespace lifeline::master;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
@@ -25,20 +28,6 @@ namespace {
 fs::path fmu_file(const std::string& id) {
   return fs::path(LIFELINE_FMU_DIR) / (id + ".fmu");
 }
-
-// A private folder, removed afterwards.
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::string t = (fs::temp_directory_path() / "lifeline-import-test-XXXXXX").string();
-    if (!::mkdtemp(t.data())) throw std::runtime_error("mkdtemp failed");
-    path = t;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
 
 // TMPDIR pointed at a private folder, so a test can see everything the importer unpacks.
 struct PrivateTmpdir {
@@ -119,12 +108,7 @@ int line_of(const std::string& text, const std::string& needle) {
 }
 
 std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no exception)";
+  return lifeline::testing::message_of<std::exception>(f, "(no exception)");
 }
 
 // A small, valid description to vary.

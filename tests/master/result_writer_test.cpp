@@ -22,6 +22,7 @@
 
 #include "allocation_counter.h"
 #include "result_writer.h"
+#include "scratch_dir.h"
 #include "seconds.h"
 
 using lifeline::testing::allocation_count;
@@ -29,21 +30,9 @@ using lifeline::testing::allocation_count;
 namespace fs = std::filesystem;
 using lifeline::common::format_time_ns;
 using lifeline::master::ResultWriter;
+using lifeline::testing::TempDir;
 
 namespace {
-
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::string t = (fs::temp_directory_path() / "lifeline-results-test-XXXXXX").string();
-    if (!::mkdtemp(t.data())) throw std::runtime_error("mkdtemp failed");
-    path = t;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
 
 std::vector<std::string> lines_of(const fs::path& file) {
   std::ifstream in(file);

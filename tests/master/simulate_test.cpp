@@ -15,8 +15,10 @@
 #include <vector>
 
 #include "fmu.h"
+#include "scratch_dir.h"
 
 namespace fs = std::filesystem;
+using lifeline::testing::TempDir;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
@@ -25,19 +27,6 @@ namespace {
 std::string fmu_file(const std::string& id) {
   return (fs::path(LIFELINE_FMU_DIR) / (id + ".fmu")).string();
 }
-
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::string t = (fs::temp_directory_path() / "lifeline-simulate-test-XXXXXX").string();
-    if (!::mkdtemp(t.data())) throw std::runtime_error("mkdtemp failed");
-    path = t;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
 
 std::string quote(const std::string& s) {
   std::string out = "'";

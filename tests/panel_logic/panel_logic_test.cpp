@@ -16,6 +16,7 @@
 #include <string>
 
 #include "body_dynamics.h"
+#include "thrown.h"
 
 namespace pl = lifeline::panel_logic;
 namespace bd = lifeline::body_dynamics;
@@ -617,12 +618,7 @@ TEST(ManualWins, RotModeDuringReturn) {
 // ---- validate() -------------------------------------------------------------------------------
 
 std::string validate_message(const pl::Parameters& p) {
-  try {
-    pl::validate(p);
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "valid";
+  return lifeline::testing::message_of<std::invalid_argument>([&] { pl::validate(p); }, "valid");
 }
 
 TEST(Validate, DefaultsAreValid) {

@@ -20,10 +20,10 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <numbers>
 #include <string>
 #include <vector>
 
+#include "attitude_hold_loop.h"
 #include "body_dynamics.h"
 #include "body_reference.h"
 #include "panel_logic.h"
@@ -35,7 +35,6 @@ namespace {
 
 using Vec3 = Eigen::Vector3d;
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kTick = 0.01;  // s, the control period and macro-step
 constexpr long kTicks = 6000;   // 60 s
 
@@ -51,40 +50,24 @@ struct LoopRun {
   double wall_seconds = 0;
 };
 
-bd::Parameters tumbling_body() {
-  bd::Parameters body;                                // m = 270 kg, I = (80, 90, 25) kg m^2
-  body.omega0 = Vec3(10.0 * kDeg, 10.0 * kDeg, 0.0);  // roll and pitch, as the drill
-  body.q0 = bd::Quat(Eigen::AngleAxisd(0.3, Vec3(1, -1, 2).normalized()));
-  return body;
-}
+using lifeline::testing::tumbling_body;
 
-// The loop of the master, written out: sense at t_k, command, commit, step the body to t_k+1.
+// The loop of the master, written out: sense at t_k, command, commit, step the body to t_k+1;
+// every command is checked and every change of torque kept.
 template <class StepBody>
 LoopRun run_loop(const bd::Parameters& body, StepBody&& step_body) {
-  const pl::Parameters ctrl;  // T = 2 N m per axis, eps = 0.5 deg/s
-  pl::State cs;
-  bd::State x = bd::initial_state(body);
-  pl::Inputs panel;
-  panel.pwr_switch = 1.0;  // ROT mode, joystick neutral
   LoopRun out;
   Vec3 held = Vec3::Zero();
   const auto start = std::chrono::steady_clock::now();
-  for (long k = 0; k < kTicks; ++k) {
-    pl::Inputs u = panel;
-    u.aah_button = k < 20 ? 1.0 : 0.0;  // a 0.2 s press engages attitude hold at t = 0
-    u.r = x.r;
-    u.v = x.v;
-    u.q = x.q;
-    u.omega = x.omega;
-    const pl::Commands c = pl::commands(ctrl, cs, u);
-    pl::commit(ctrl, cs, u);
-    EXPECT_TRUE(c.aah_active) << k;
-    EXPECT_EQ(c.force, Vec3::Zero()) << k;
-    out.omega.push_back(x.omega);
-    if (c.torque != held) out.switches.push_back({k, c.torque});
-    held = c.torque;
-    step_body(x, bd::Inputs{c.force, c.torque}, static_cast<double>(k) * kTick);
-  }
+  lifeline::testing::run_attitude_hold(body, kTicks, kTick, step_body,
+                                       [&](long k, const pl::Commands& c, const bd::State& x) {
+                                         EXPECT_TRUE(c.aah_active) << k;
+                                         EXPECT_EQ(c.force, Vec3::Zero()) << k;
+                                         out.omega.push_back(x.omega);
+                                         if (c.torque != held)
+                                           out.switches.push_back({k, c.torque});
+                                         held = c.torque;
+                                       });
   out.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;

@@ -174,65 +174,67 @@ std::vector<Vec3f> skinned_at(const hd::HandModel& model, const sr::Glove& g,
   return skinned;
 }
 
-TEST(Glove, RigidVerticesFollowTheirBodysKinematics) {
-  std::mt19937 rng(20240611);
+// check(model, glove, pose, skinned vertices) at five random poses of each hand.
+template <class Check>
+void at_random_poses(unsigned seed, Check check) {
+  std::mt19937 rng(seed);
   for (Side side : {Side::left, Side::right}) {
     const hd::HandModel model = hd::make_hand(side);
     const sr::Glove g = sr::make_glove(side, kSegments);
     for (int trial = 0; trial < 5; ++trial) {
       const hd::HandData posed = posed_at(model, random_pose(model, rng));
-      const std::vector<Vec3f> skinned = skinned_at(model, g, posed);
-      std::array<int, sr::kBones> rigid_count{};
-      for (std::size_t i = 0; i < skinned.size(); ++i) {
-        const int bone = rigid_bone(g.mesh.vertices[i]);
-        if (bone < 0) continue;
-        ++rigid_count[bone];
-        const int body = sr::bone_body(bone);
-        // Where the body's own frame carries the bind-pose point.
-        const hd::Vec3 local =
-            hd::body_rotation(g.bind, body).transpose() *
-            (position(g.mesh.vertices[i]).cast<double>() - hd::body_origin(g.bind, body));
-        const hd::Vec3 expected = hd::body_point(posed, body, local);
-        ASSERT_LT((skinned[i].cast<double>() - expected).norm(), 1e-5)
-            << "vertex " << i << " of bone " << bone;
-      }
-      // Every body has a rigid part (the palm, and each phalanx between its joints).
-      for (int b = 0; b < sr::kBones; ++b) EXPECT_GT(rigid_count[b], 0) << "bone " << b;
+      check(model, g, posed, skinned_at(model, g, posed));
     }
   }
+}
+
+TEST(Glove, RigidVerticesFollowTheirBodysKinematics) {
+  at_random_poses(20240611, [](const hd::HandModel&, const sr::Glove& g, const hd::HandData& posed,
+                               const std::vector<Vec3f>& skinned) {
+    std::array<int, sr::kBones> rigid_count{};
+    for (std::size_t i = 0; i < skinned.size(); ++i) {
+      const int bone = rigid_bone(g.mesh.vertices[i]);
+      if (bone < 0) continue;
+      ++rigid_count[bone];
+      const int body = sr::bone_body(bone);
+      // Where the body's own frame carries the bind-pose point.
+      const hd::Vec3 local =
+          hd::body_rotation(g.bind, body).transpose() *
+          (position(g.mesh.vertices[i]).cast<double>() - hd::body_origin(g.bind, body));
+      const hd::Vec3 expected = hd::body_point(posed, body, local);
+      ASSERT_LT((skinned[i].cast<double>() - expected).norm(), 1e-5)
+          << "vertex " << i << " of bone " << bone;
+    }
+    // Every body has a rigid part (the palm, and each phalanx between its joints).
+    for (int b = 0; b < sr::kBones; ++b) EXPECT_GT(rigid_count[b], 0) << "bone " << b;
+  });
 }
 
 TEST(Glove, IndexFingertipIsWhereTheKinematicsPutsIt) {
   const hd::HandParameters& p = hd::eva_glove_hand();
   const hd::PhalanxParameters& distal = p.fingers[1].phalanges[2];
   const int body = hd::finger_body(1, 2), bone = 1 + 3 * 1 + 2;
-  std::mt19937 rng(7);
-  for (Side side : {Side::left, Side::right}) {
-    const hd::HandModel model = hd::make_hand(side);
-    const sr::Glove g = sr::make_glove(side, kSegments);
-    for (int trial = 0; trial < 5; ++trial) {
-      const hd::HandData posed = posed_at(model, random_pose(model, rng));
-      const std::vector<Vec3f> skinned = skinned_at(model, g, posed);
-      // The skinned fingertip: the index finger's vertex farthest from its distal joint.
-      const hd::Vec3 joint = hd::body_origin(posed, body);
-      double farthest = -1.0;
-      hd::Vec3 tip_vertex = hd::Vec3::Zero();
-      for (std::size_t i = 0; i < skinned.size(); ++i) {
-        const sr::SkinnedVertex& v = g.mesh.vertices[i];
-        bool on_index = false;
-        for (int k = 0; k < 4; ++k) on_index |= v.weights[k] > 0 && v.bones[k] == bone;
-        if (!on_index) continue;
-        const double d = (skinned[i].cast<double>() - joint).norm();
-        if (d > farthest) {
-          farthest = d;
-          tip_vertex = skinned[i].cast<double>();
-        }
+  at_random_poses(7, [&](const hd::HandModel&, const sr::Glove& g, const hd::HandData& posed,
+                         const std::vector<Vec3f>& skinned) {
+    // The skinned fingertip: the index finger's vertex farthest from its distal joint.
+    const hd::Vec3 joint = hd::body_origin(posed, body);
+    double farthest = -1.0;
+    hd::Vec3 tip_vertex = hd::Vec3::Zero();
+    for (std::size_t i = 0; i < skinned.size(); ++i) {
+      const sr::SkinnedVertex& v = g.mesh.vertices[i];
+      bool on_index = false;
+      for (int k = 0; k < 4; ++k) on_index |= v.weights[k] > 0 && v.bones[k] == bone;
+      if (!on_index) continue;
+      const double d = (skinned[i].cast<double>() - joint).norm();
+      if (d > farthest) {
+        farthest = d;
+        tip_vertex = skinned[i].cast<double>();
       }
-      const hd::Vec3 tip = hd::body_point(posed, body, hd::Vec3(distal.length, 0, 0));
-      EXPECT_LE((tip_vertex - tip).norm(), distal.radius + 1e-5);
-      EXPECT_NEAR(farthest, distal.length + distal.radius, 1e-5);
     }
-  }
+    const hd::Vec3 tip = hd::body_point(posed, body, hd::Vec3(distal.length, 0, 0));
+    EXPECT_LE((tip_vertex - tip).norm(), distal.radius + 1e-5);
+    EXPECT_NEAR(farthest, distal.length + distal.radius, 1e-5);
+  });
 }
 
 TEST(Glove, FingertipsAreDarker) {

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "renderer.h"
+#include "thrown.h"
 #include "xvfb.h"
 
 // Last: Xlib defines None, Success, Bool and Status as macros, which Eigen and GoogleTest use.
@@ -154,12 +155,7 @@ TEST(Window, LosingTheXServerLosesOnlyTheWindow) {
 }
 
 std::string error_of(const RenderSettings& s) {
-  try {
-    StereoRenderer r(s);
-  } catch (const RenderError& e) {
-    return e.what();
-  }
-  return "opened";
+  return lifeline::testing::message_of<RenderError>([&] { StereoRenderer r(s); }, "opened");
 }
 
 TEST(Window, FailuresSayWhy) {
