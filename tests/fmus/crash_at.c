@@ -5,31 +5,23 @@
 
 #include "raw_fmu.h"
 
-/* The trigger time first: raw_get_trigger / raw_set_trigger. */
-typedef struct {
-  double t_crash;
-} Data;
-
-static void reset(void* data) {
-  ((Data*)data)->t_crash = 0.5;
-}
-
-static fmi2Status get(RawFmu* f, char type, fmi2ValueReference vr, void* value) {
-  return raw_get_trigger(f, type, vr, value);
-}
-
 static fmi2Status set(RawFmu* f, char type, fmi2ValueReference vr, const void* value) {
   return raw_set_trigger(f, type, vr, value, "t_crash");
 }
 
 static fmi2Status do_step(RawFmu* f, double t, double h) {
-  const Data* d = (const Data*)f->data;
   (void)h;
-  if (t == 0) raw_log(f, fmi2Warning, "logStatusWarning", "armed: crashes at t=%g", d->t_crash);
-  if (t < d->t_crash) return fmi2OK;
+  if (t == 0) raw_log(f, fmi2Warning, "logStatusWarning", "armed: crashes at t=%g", raw_trigger(f));
+  if (t < raw_trigger(f)) return fmi2OK;
   raise(SIGSEGV); /* as a wild pointer would, without undefined behaviour */
   return fmi2Error;
 }
 
-const RawModel raw_model = {
-    "{7a1bd3e5-62c5-4d9f-8b68-1e2d3f4a5b07}", sizeof(Data), 0, reset, 0, get, set, do_step};
+const RawModel raw_model = {"{7a1bd3e5-62c5-4d9f-8b68-1e2d3f4a5b07}",
+                            sizeof(double),
+                            0,
+                            raw_reset_trigger,
+                            0,
+                            raw_get_trigger,
+                            set,
+                            do_step};

@@ -9,33 +9,25 @@
 
 #include "raw_fmu.h"
 
-/* The trigger time first: raw_get_trigger / raw_set_trigger. */
-typedef struct {
-  double t_hang;
-} Data;
-
-static void reset(void* data) {
-  ((Data*)data)->t_hang = 0.5;
-}
-
-static fmi2Status get(RawFmu* f, char type, fmi2ValueReference vr, void* value) {
-  return raw_get_trigger(f, type, vr, value);
-}
-
 static fmi2Status set(RawFmu* f, char type, fmi2ValueReference vr, const void* value) {
   return raw_set_trigger(f, type, vr, value, "t_hang");
 }
 
 static fmi2Status do_step(RawFmu* f, double t, double h) {
-  const Data* d = (const Data*)f->data;
   (void)h;
-  if (t < d->t_hang) return fmi2OK;
+  if (t < raw_trigger(f)) return fmi2OK;
   const struct timespec tick = {0, 10 * 1000 * 1000};
   for (int i = 0; i < 300 * 100; ++i) nanosleep(&tick, 0);
   raw_log(f, fmi2Error, "logStatusError", "hung for 300 s at t=%g (t_hang=%g); giving up", t,
-          d->t_hang);
+          raw_trigger(f));
   return fmi2Error;
 }
 
-const RawModel raw_model = {
-    "{6f0ac2d4-51b4-4c8e-9a57-0d1c2e3f4a06}", sizeof(Data), 0, reset, 0, get, set, do_step};
+const RawModel raw_model = {"{6f0ac2d4-51b4-4c8e-9a57-0d1c2e3f4a06}",
+                            sizeof(double),
+                            0,
+                            raw_reset_trigger,
+                            0,
+                            raw_get_trigger,
+                            set,
+                            do_step};

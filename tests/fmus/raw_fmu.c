@@ -477,6 +477,14 @@ fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2Stri
   return fmi2Discard;
 }
 
+void raw_reset_trigger(void* data) {
+  *(double*)data = 0.5;
+}
+
+double raw_trigger(const RawFmu* f) {
+  return *(const double*)f->data;
+}
+
 fmi2Status raw_get_trigger(RawFmu* f, char type, fmi2ValueReference vr, void* value) {
   if (type != 'r' || vr > 1) return raw_unknown_vr(f, type, vr);
   *(fmi2Real*)value = vr == 0 ? f->time : *(const double*)f->data;

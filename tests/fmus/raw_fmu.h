@@ -50,8 +50,10 @@ fmi2Status raw_unknown_vr(RawFmu* f, char type, fmi2ValueReference vr);
 fmi2Status raw_not_settable(RawFmu* f, const char* name, const char* why);
 
 /* Models that misbehave from a time on (hang_at, crash_at): x = time at value reference 0,
- * the trigger time at 1, a fixed Real parameter called `name`, kept as the first double of
- * the model's data. */
+ * the trigger time at 1, a fixed Real parameter called `name` (start 0.5), the model's data
+ * (data_size sizeof(double)). */
+void raw_reset_trigger(void* data);
+double raw_trigger(const RawFmu* f);
 fmi2Status raw_get_trigger(RawFmu* f, char type, fmi2ValueReference vr, void* value);
 fmi2Status raw_set_trigger(RawFmu* f, char type, fmi2ValueReference vr, const void* value,
                            const char* name);
