@@ -17,19 +17,8 @@ static void reset(void* data) {
 
 static fmi2Status get(RawFmu* f, char type, fmi2ValueReference vr, void* value) {
   const Data* d = (const Data*)f->data;
-  if (type != 'r') return raw_unknown_vr(f, type, vr);
-  switch (vr) {
-    case VR_X:
-      *(fmi2Real*)value = f->time;
-      return fmi2OK;
-    case VR_T_ERROR:
-      *(fmi2Real*)value = d->t_error;
-      return fmi2OK;
-    case VR_T_WARNING:
-      *(fmi2Real*)value = d->t_warning;
-      return fmi2OK;
-  }
-  return raw_unknown_vr(f, type, vr);
+  const double* reals[] = {&f->time, &d->t_error, &d->t_warning}; /* VR_X, VR_T_ERROR, ... */
+  return raw_get_real(f, type, vr, value, reals, 3);
 }
 
 static fmi2Status set(RawFmu* f, char type, fmi2ValueReference vr, const void* value) {

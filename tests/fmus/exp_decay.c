@@ -24,19 +24,9 @@ static void exit_initialization(RawFmu* f) {
 
 static fmi2Status get(RawFmu* f, char type, fmi2ValueReference vr, void* value) {
   const Data* d = (const Data*)f->data;
-  if (type != 'r') return raw_unknown_vr(f, type, vr);
-  switch (vr) {
-    case VR_X:
-      *(fmi2Real*)value = f->state == RAW_INIT_MODE ? d->x0 : d->x;
-      return fmi2OK;
-    case VR_K:
-      *(fmi2Real*)value = d->k;
-      return fmi2OK;
-    case VR_X0:
-      *(fmi2Real*)value = d->x0;
-      return fmi2OK;
-  }
-  return raw_unknown_vr(f, type, vr);
+  /* VR_X, VR_K, VR_X0; x is x0 until initialisation ends */
+  const double* reals[] = {f->state == RAW_INIT_MODE ? &d->x0 : &d->x, &d->k, &d->x0};
+  return raw_get_real(f, type, vr, value, reals, 3);
 }
 
 static fmi2Status set(RawFmu* f, char type, fmi2ValueReference vr, const void* value) {

@@ -477,6 +477,13 @@ fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2Stri
   return fmi2Discard;
 }
 
+fmi2Status raw_get_real(RawFmu* f, char type, fmi2ValueReference vr, void* value,
+                        const double* const* reals, unsigned count) {
+  if (type != 'r' || vr >= count) return raw_unknown_vr(f, type, vr);
+  *(fmi2Real*)value = *reals[vr];
+  return fmi2OK;
+}
+
 void raw_reset_trigger(void* data) {
   *(double*)data = 0.5;
 }

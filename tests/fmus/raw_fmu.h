@@ -49,6 +49,10 @@ void raw_log(RawFmu* f, fmi2Status status, const char* category, const char* for
 fmi2Status raw_unknown_vr(RawFmu* f, char type, fmi2ValueReference vr);
 fmi2Status raw_not_settable(RawFmu* f, const char* name, const char* why);
 
+/* A model of Reals only: *value = *reals[vr] for vr < count. */
+fmi2Status raw_get_real(RawFmu* f, char type, fmi2ValueReference vr, void* value,
+                        const double* const* reals, unsigned count);
+
 /* Models that misbehave from a time on (hang_at, crash_at): x = time at value reference 0,
  * the trigger time at 1, a fixed Real parameter called `name` (start 0.5), the model's data
  * (data_size sizeof(double)). */
