@@ -7,14 +7,13 @@
 
 #include "local_group.h"
 #include "run_observers.h"
+#include "seconds.h"
 
 namespace lifeline::master {
 
 namespace {
 
-double seconds(std::int64_t ns) {
-  return static_cast<double>(ns) / 1e9;
-}
+using common::seconds;
 
 bool is_boolean(const ScalarVariable& v) {
   return v.type == VarType::boolean;

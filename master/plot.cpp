@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <sstream>
 
+#include "xml_text.h"
+
 namespace lifeline::plot {
 
 namespace {
@@ -16,28 +18,7 @@ constexpr double kWidth = 960, kLeft = 84, kRight = 24, kPlotWidth = kWidth - kL
 constexpr double kPanelHeight = 250, kPlotHeight = 190, kHeadingHeight = 26;
 constexpr double kLegendTop = 50, kLegendRow = 18, kLegendBelow = 24;
 
-std::string xml_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
+using common::xml_escape;
 
 // Coordinates to a tenth of a pixel.
 std::string num(double v) {

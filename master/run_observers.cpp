@@ -5,12 +5,12 @@
 #include <cstdio>
 #include <thread>
 
+#include "seconds.h"
+
 namespace lifeline::master {
 
 namespace {
-double seconds(std::int64_t ns) {
-  return static_cast<double>(ns) / 1e9;
-}
+using common::seconds;
 
 double monotonic_now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();

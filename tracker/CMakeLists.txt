@@ -8,4 +8,4 @@ target_include_directories(lifeline_tracker PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # hands' description (issue 13, item 3); then this links that, and the layering check at the
 # end of the top-level CMakeLists.txt stops allowing hand_dynamics_model.
 target_link_libraries(lifeline_tracker PUBLIC Threads::Threads
-                      PRIVATE hand_dynamics_model Eigen3::Eigen lifeline_warnings)
+                      PUBLIC lifeline_common PRIVATE hand_dynamics_model Eigen3::Eigen lifeline_warnings)

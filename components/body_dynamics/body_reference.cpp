@@ -6,7 +6,6 @@
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include <array>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -16,28 +15,32 @@
 #include <type_traits>
 #include <utility>
 
+#include "number_text.h"
+#include "parameter_checks.h"
+
 namespace lifeline::body_dynamics {
 namespace {
 
 // y = (r, v, q, omega): 3 + 3 + 4 + 3 entries, q scalar first as in the ICD.
 constexpr sunindextype kStateSize = 13;
 
-std::string number(double x) {
-  char buf[32];
-  const auto res = std::to_chars(buf, buf + sizeof buf, x);
-  return std::string(buf, res.ptr);
+using common::number_text;
+
+// A state or its derivative, (r, v, q, omega), into y.
+void pack(const Vec3& r, const Vec3& v, const Quat& q, const Vec3& omega, sunrealtype* y) {
+  for (int i = 0; i < 3; ++i) {
+    y[i] = r[i];
+    y[3 + i] = v[i];
+    y[10 + i] = omega[i];
+  }
+  y[6] = q.w();
+  y[7] = q.x();
+  y[8] = q.y();
+  y[9] = q.z();
 }
 
 void pack(const State& s, sunrealtype* y) {
-  for (int i = 0; i < 3; ++i) {
-    y[i] = s.r[i];
-    y[3 + i] = s.v[i];
-    y[10 + i] = s.omega[i];
-  }
-  y[6] = s.q.w();
-  y[7] = s.q.x();
-  y[8] = s.q.y();
-  y[9] = s.q.z();
+  pack(s.r, s.v, s.q, s.omega, y);
 }
 
 State unpack(const sunrealtype* y) {
@@ -50,15 +53,7 @@ State unpack(const sunrealtype* y) {
 }
 
 void pack(const Derivative& d, sunrealtype* y) {
-  for (int i = 0; i < 3; ++i) {
-    y[i] = d.r_dot[i];
-    y[3 + i] = d.v_dot[i];
-    y[10 + i] = d.omega_dot[i];
-  }
-  y[6] = d.q_dot.w();
-  y[7] = d.q_dot.x();
-  y[8] = d.q_dot.y();
-  y[9] = d.q_dot.z();
+  pack(d.r_dot, d.v_dot, d.q_dot, d.omega_dot, y);
 }
 
 // RAII for the SUNDIALS objects; each deleter is the library's own destructor.
@@ -128,7 +123,7 @@ struct Reference::Impl {
     std::unique_ptr<char, decltype(&std::free)> name(CVodeGetReturnFlagName(flag), &std::free);
     std::string what = std::string("CVODE: ") + call + " failed with " +
                        (name ? name.get() : std::to_string(flag).c_str());
-    if (in_step) what += " in the macro-step from t = " + number(t);
+    if (in_step) what += " in the macro-step from t = " + number_text(t);
     if (message[0] != '\0') what += " (" + std::string(message.data()) + ")";
     message[0] = '\0';
     throw std::runtime_error(what);
@@ -137,12 +132,8 @@ struct Reference::Impl {
 
 void validate(const ReferenceParameters& p) {
   validate(p.body);
-  if (!(std::isfinite(p.rtol) && p.rtol > 0.0 && p.rtol < 1.0)) {
-    throw std::invalid_argument("rtol must be in (0, 1), got " + number(p.rtol));
-  }
-  if (!(std::isfinite(p.atol) && p.atol > 0.0)) {
-    throw std::invalid_argument("atol must be positive and finite, got " + number(p.atol));
-  }
+  sdk::require_in_open_interval("rtol", p.rtol, 0.0, 1.0);
+  sdk::require_positive_finite("atol", p.atol);
   if (p.max_num_steps <= 0) {
     throw std::invalid_argument("max_num_steps must be positive, got " +
                                 std::to_string(p.max_num_steps));

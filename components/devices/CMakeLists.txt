@@ -3,7 +3,7 @@
 # The hands' table and kinematics come from hand_dynamics (one description of the geometry).
 add_library(devices_model STATIC script.cpp drill.cpp gestures.cpp)
 target_include_directories(devices_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(devices_model PUBLIC hand_dynamics_model lifeline_tracker
-                      PRIVATE lifeline_warnings)
+target_link_libraries(devices_model PUBLIC hand_dynamics_model lifeline_tracker Threads::Threads
+                      PRIVATE lifeline_common lifeline_warnings)
 
 lifeline_add_fmu(devices SOURCES fmu.cpp LIBRARIES devices_model)

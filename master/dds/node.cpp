@@ -19,6 +19,7 @@
 #include "local_group.h"
 #include "protocol.h"
 #include "raii.h"
+#include "seconds.h"
 
 namespace lifeline::dds {
 

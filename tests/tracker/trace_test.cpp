@@ -8,6 +8,7 @@
 
 #include "allocation_counter.h"
 #include "scratch_dir.h"
+#include "thrown.h"
 
 #include <algorithm>
 #include <bit>
@@ -72,12 +73,8 @@ double slot_of(const tk::OperatorPose& p, int s) {
 }
 
 std::string error_of(const std::string& text, const std::string& source = "trace.csv") {
-  try {
-    tk::Trace::parse(text, source, tk::figure2_mapping());
-  } catch (const tk::TraceError& e) {
-    return e.what();
-  }
-  return "parsed";
+  return lifeline::testing::message_of<tk::TraceError>(
+      [&] { tk::Trace::parse(text, source, tk::figure2_mapping()); }, "parsed");
 }
 
 // ---- Column sets -----------------------------------------------------------------------------
