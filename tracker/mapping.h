@@ -1,36 +1,6 @@
 // From the raw device quantities (DeviceReadings) to the paper's coordinates (OperatorPose),
-// and back.
-//
-// Hand pose. Manus gloves give finger bends but no position, so the Touch controller strapped
-// on the back of the hand over the glove (seed paper, section 2, figure 2) carries the hand's
-// pose. The controller frame C sits at a fixed pose in the hand frame H (hand_parameters.h:
-// origin at the wrist centre, palm toward +z, fingers along +x at zero angles):
-//
-//   p_H = R_offset p_C + t_offset      (R_offset: controller -> hand, t_offset: C's origin in H)
-//
-// so with the controller's tracked pose (R_ctrl: controller -> CCS, p_ctrl its origin in CCS)
-//
-//   R_hand = R_ctrl R_offset^T,   r_h = p_ctrl - R_hand t_offset,                         (M1)
-//
-// and the wrist angles q[4..6] = (theta, phi, psi) solve R_hand = Rz(theta) Rx(phi) Ry(psi)
-// (ICD.md, the paper's order). Finger bends from the glove's flex f in [0, 1]:
-//
-//   alpha = lower + f (upper - lower),                                                    (M2)
-//
-// lower and upper the joint's limits in hand_dynamics' table (eva_glove_hand()). The head's
-// angles solve R_head = Rz(yaw) Ry(pitch) Rx(roll) for the headset's orientation (ICD.md).
-//
-// Angle conventions. Without a previous pose the principal branch is returned: theta, psi,
-// yaw, roll in (-pi, pi], phi, pitch in [-pi/2, pi/2]. At the gimbal lock (cos phi = 0, or cos
-// pitch = 0, within 1e-12) the two outer angles turn about the same axis and only their sum or
-// difference is defined: all of it goes into the first angle (theta, yaw) and the last one
-// (psi, roll) is 0, or, with a previous pose, keeps its previous value. With a previous pose
-// every angle triple is the one nearest the previous (least sum of squared differences) among
-// both branches, (a, b, c) and (a + pi, pi - b, c + pi), and all 2 pi shifts: angles are
-// unwrapped (no 2 pi jumps between consecutive samples) and a hand turning through phi = +-90
-// deg goes on to phi > 90 deg instead of flipping theta and psi by pi. Whichever branch, the
-// angles reproduce the input rotation to 1e-12.
-//
+// and back: the controller-on-glove offset of figure 2 (M1), flex to bends (M2), and the z-x-y
+// angle extraction with its branches and gimbal lock (docs/operator.md, "From raw devices").
 // Nothing here allocates: both directions run every macro-step.
 #pragma once
 

@@ -1,30 +1,6 @@
-// The trackers' packet: what the headset's process sends the control scheme over UDP, the seed's
-// "transit channel" (section 2, fig. 3). Only the process that owns the Oculus devices can read
-// them, so it forwards their readings, one datagram per sample, to the devices component.
-//
-// Version 1: fixed size, 404 bytes, little-endian, no padding; f64 is IEEE-754 binary64. Poses
-// are in the calibrated torso frame CCS (device_readings.h); quaternions are w, x, y, z.
-//
-// | offset | size | type     | field                        | unit | valid range              |
-// |-------:|-----:|----------|------------------------------|------|--------------------------|
-// |      0 |    4 | u8[4]    | magic                        | –    | the bytes "LFLN"         |
-// |      4 |    2 | u16      | version                      | –    | 1                        |
-// |      6 |    2 | u16      | flags                        | –    | 0 (reserved, ignored)    |
-// |      8 |    4 | u32      | sequence                     | –    | +1 per packet, wraps     |
-// |     12 |    8 | u64      | timestamp                    | ns   | sender's clock, any      |
-// |     20 |   32 | f64[4]   | headset orientation w,x,y,z  | –    | norm 1 ± 0.01            |
-// |     52 |   24 | f64[3]   | left controller position     | m    | each axis within ±3      |
-// |     76 |   32 | f64[4]   | left controller orientation  | –    | norm 1 ± 0.01            |
-// |    108 |   24 | f64[3]   | right controller position    | m    | each axis within ±3      |
-// |    132 |   32 | f64[4]   | right controller orientation | –    | norm 1 ± 0.01            |
-// |    164 |  120 | f64[15]  | left glove flex, ICD order   | –    | [-0.001, 1.001]          |
-// |    284 |  120 | f64[15]  | right glove flex, ICD order  | –    | [-0.001, 1.001]          |
-// |    404 |      |          | end                          |      |                          |
-//
-// Every f64 must be finite. The tolerances are a little wider than the physical ranges so that a
-// tracker's rounding (a flex of 1.0000001, a quaternion normalised in float) is not rejected,
-// while garbage is. The flags are reserved for version 1 senders to set later without breaking
-// version 1 receivers, so a receiver ignores them; anything incompatible bumps the version.
+// The trackers' packet: what the headset's process sends the control scheme over UDP, the
+// seed's "transit channel" (section 2, fig. 3), one datagram per sample. Version 1, 404 bytes,
+// little-endian; the layout table and the valid ranges: docs/operator.md, "The tracker packet".
 #pragma once
 
 #include <array>

@@ -1,40 +1,6 @@
 // A recorded operator: a trace of hand and head targets in time, replayed by linear
-// interpolation, and the writer that records one.
-//
-// File format. CSV, comma-separated, one sample a row, the first row that is not blank or a
-// comment the header. Lines whose first non-blank character is '#' are comments; blank lines
-// are skipped; spaces and tabs around a cell and a trailing '\r' (CRLF files) are ignored.
-// Numbers are C-locale decimals ("0.25", "-1e-3", "+2"); inf and nan are rejected. The header
-// names the columns, in any order; it is one of two column sets, every column of the set
-// required, no other and none twice:
-//
-//   coordinates (ICD.md's names; what TraceWriter writes):
-//     time                               s, strictly increasing
-//     left.qd[1] ... left.qd[21]         ICD.md q_d of the left hand: r_h in CCS (m, 1-3),
-//                                        theta, phi, psi (rad, 4-6), finger bends (rad, 7-21)
-//     right.qd[1] ... right.qd[21]       the same for the right hand
-//     head.yaw, head.pitch, head.roll    rad, R_head = Rz(yaw) Ry(pitch) Rx(roll) in CCS
-//
-//   devices (the raw readings of device_readings.h, mapped at load by mapping.h):
-//     time                                       s, strictly increasing
-//     head.qw, head.qx, head.qy, head.qz         headset orientation, head -> CCS
-//     left.pos.x, left.pos.y, left.pos.z         left Touch controller position, m, CCS
-//     left.rot.w, left.rot.x, left.rot.y, left.rot.z   its orientation, controller -> CCS
-//     left.flex[1] ... left.flex[15]             left Manus glove, ICD order (q[7..21]),
-//                                                0 = straight, 1 = fully bent
-//     right.pos.*, right.rot.*, right.flex[1..15]     the same for the right hand
-//
-//   Quaternions are Hamilton, scalar first; each within 0.01 of unit norm (they are
-//   normalised when mapped). A devices trace becomes coordinates at load, every sample mapped
-//   with the previous one's angles as reference, so wrist and head angles are continuous.
-//
-//   # recorded 2024-05-01, right hand reaching for PWR
-//   time,left.qd[1],...,head.roll
-//   0,0.15,-0.2,0.05,...,0
-//   0.011111111111111112,0.15,-0.2,0.05,...,0
-//
-// Errors are TraceError, "FILE:LINE: message" with LINE 1-based ("FILE: message" for the file
-// as a whole), e.g. "trace.csv:7: column left.qd[3]: expected a number, got 'abc'".
+// interpolation, and the writer that records one. The file format: docs/operator.md, "The
+// trace format". Errors are TraceError, "FILE:LINE: message".
 #pragma once
 
 #include <array>

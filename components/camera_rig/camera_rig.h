@@ -1,45 +1,7 @@
-// The virtual camera's gimbal of section 7 of the seed paper: "head rotation angles ... are
-// used to compute voltages U, which are transmitted to virtual camera's electric motors.
-// Computation of U is performed by means of PD controllers, taking into account virtual
-// camera's orientation sensor readings". Plain C++: no FMI here.
-//
-// Three gimbal rings, yaw outermost, then pitch, then roll (ICD.md's R_head = Rz(yaw) Ry(pitch)
-// Rx(roll)), each turned by its own DC motor through a gear. All quantities are reflected to
-// the ring's axis: with gear ratio N and motor constants k_t, k_e, J_m, b_m,
-//   K_t = N k_t,  K_e = N k_e,  J = J_ring + N^2 J_m,  b = b_ring + N^2 b_m.
-//
-// Motor (armature voltage balance with the inductance dropped, torque balance on the axis):
-//   U = R i + K_e theta'                      (M1)
-//   J theta'' = K_t i - b theta'              (M2)
-//   => J theta'' = K_t (U - K_e theta') / R - b theta'.
-// The inductance is dropped because the electrical time constant L/R (about 0.2 mH / 4 Ohm =
-// 50 us for a motor of this size) is some 4000 times shorter than the mechanical one
-// J R / (K_t K_e) = 0.2 s and 600 times shorter than the closed loop's 1/omega_n = 33 ms: the
-// current follows the voltage instantly on every time scale the loop has.
-//
-// Controller, fed by the ring's own orientation sensor (theta_s, theta'_s = theta, theta'):
-//   U = clip(K_p (theta_d - theta_s) - K_d theta'_s, -U_max, U_max)   (C1)
-// Derivative on the measurement, not on the error: a step of the head angle does not kick
-// the voltage with an impulse. The PD is analog (continuous in time): it is evaluated at every
-// integrator stage, so the closed loop is an ODE, not a sampled system.
-//
-// Unsaturated, (M1), (M2) and (C1) give the second-order closed loop
-//   J theta'' + (b + K_t K_e / R + K_t K_d / R) theta' + (K_t K_p / R) theta
-//       = (K_t K_p / R) theta_d                                          (CL)
-// with
-//   omega_n = sqrt(K_t K_p / (R J))
-//   zeta    = (b + K_t (K_e + K_d) / R) / (2 sqrt(J K_t K_p / R))
-//           = (b R + K_t (K_e + K_d)) / (2 sqrt(R J K_t K_p)).
-// The defaults below give omega_n = sqrt(0.2 * 36 / (4 * 2e-3)) = 30 rad/s and
-// zeta = (1e-3 * 4 + 0.2 * (0.2 + 1.7)) / (2 sqrt(4 * 2e-3 * 0.2 * 36)) = 0.384 / 0.48 = 0.8:
-// 1.5 % overshoot, 10-90 % rise in 82 ms, 2 % settling in 0.125 s; a steady head turn is
-// followed 2 zeta / omega_n = 53 ms behind (the velocity error of (CL)), short enough not to
-// make the view swim. Back-EMF alone already damps (K_t K_e / R = 0.01 N m s of the 0.096
-// needed); K_d supplies the rest.
-//
-// Joint limits are hard stops: when an angle passes +-limit it is clamped there and its rate
-// set to zero (a perfectly inelastic stop); the motor may then push against it (stall current
-// U_max / R) or drive it away.
+// The virtual camera's gimbal of section 7 of the seed paper: three rings (yaw, pitch, roll),
+// each a DC motor (M1), (M2) under an analog PD on its own sensor (C1), giving the closed loop
+// (CL) with omega_n = 30 rad/s, zeta = 0.8 by default. The derivation and the choice of
+// constants: docs/operator.md, "The camera rig's equations". Plain C++: no FMI here.
 #pragma once
 
 #include <array>
