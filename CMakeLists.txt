@@ -55,6 +55,7 @@ find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode nvecserial sunnonlinsolfixed
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
 include(LifelineFmu)
 
+add_subdirectory(world)
 add_subdirectory(components)
 add_subdirectory(master)
 

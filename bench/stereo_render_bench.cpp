@@ -13,11 +13,11 @@
 #include <vector>
 
 #include "cosmonaut.h"
-#include "hand_parameters.h"
 #include "renderer.h"
+#include "world/hand.h"
 
 using namespace lifeline::stereo_render;
-namespace hd = lifeline::hand_dynamics;
+namespace world = lifeline::world;
 
 namespace {
 
@@ -31,8 +31,8 @@ ViewState drill_view(int k) {
   ViewState s;
   s.r = Vec3d(1.0 + 0.01 * k, 0.2, 0.0);
   s.q = Eigen::Quaterniond(Eigen::AngleAxisd(0.02 * k, Vec3d(0.6, 0.8, 0.0)));
-  s.left = hd::neutral_pose(hd::Side::left);
-  s.right = hd::neutral_pose(hd::Side::right);
+  s.left = world::neutral_pose(world::Side::left);
+  s.right = world::neutral_pose(world::Side::right);
   s.right[6 + 3] = 0.5 + 0.3 * std::sin(0.1 * k);  // the index finger moving
   s.panel.pwr_switch = 1.0;
   s.force = Vec3d(14.24, 0, 0);

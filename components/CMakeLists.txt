@@ -1,4 +1,5 @@
 add_subdirectory(sdk)
+add_subdirectory(world_interface)
 add_subdirectory(body_dynamics)
 add_subdirectory(panel_logic)
 add_subdirectory(devices)

@@ -27,7 +27,7 @@ add_library(lifeline_test_allocations STATIC common/allocation_counter.cpp)
 target_include_directories(lifeline_test_allocations PUBLIC common)
 target_link_libraries(lifeline_test_allocations PRIVATE lifeline_warnings)
 
-foreach(area sdk body_dynamics panel_logic devices hand_dynamics stereo_render camera_rig master
+foreach(area world sdk body_dynamics panel_logic devices hand_dynamics stereo_render camera_rig master
              fmus scenarios)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})

@@ -568,7 +568,7 @@ class BulletHand final : public HandEngine {
       const hd::Mat3 to_frame = frame.rotation.transpose();
       const auto j = hd::panel_point_jacobian(p, rest, hd::kGrip, frame.origin);
       std::vector<ChainJoint> joints{{hd::kJoyX, true, to_frame * j.col(hd::kJoyX)}};
-      // Each turn's axis in the frame the turns before it leave (panel.h's chain).
+      // Each turn's axis in the frame the turns before it leave (world/panel.h's chain).
       for (int k = 0; k < 3; ++k) {
         joints.push_back(
             {static_cast<hd::PanelCoordinate>(hd::kJoyY + k), false, to_frame * rest.turn_axes[k]});

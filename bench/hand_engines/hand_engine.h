@@ -11,9 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "hand_model.h"
-#include "hand_parameters.h"
-#include "panel.h"
+#include "hand_data.h"
 #include "scene.h"
 #include "semi_implicit_euler.h"
 

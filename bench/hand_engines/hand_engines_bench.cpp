@@ -39,10 +39,7 @@
 #include <vector>
 
 #include "crba.h"
-#include "forward_kinematics.h"
 #include "hand_engine.h"
-#include "hand_parameters.h"
-#include "panel.h"
 #include "scene.h"
 #include "semi_implicit_euler.h"
 

@@ -224,7 +224,7 @@ bool has(const std::vector<hd::PanelCoordinate>& elements, hd::PanelCoordinate i
 
 // The housing and the listed elements, all from the pose panel.cpp gives them at rest and the
 // directions its point Jacobian gives their coordinates (nothing restated): the RTRN cap one
-// slide; the joystick one body with its four joints in panel.h's chain order (MuJoCo composes
+// slide; the joystick one body with its four joints in world/panel.h's chain order (MuJoCo composes
 // a body's joints in the moving frame, as panel_pose composes the turns), carrying the grip
 // and the AAH cap fixed on it (the AAH button itself is left out: no finger reaches it).
 std::string panel_mjcf(const hd::PanelParameters& p, const std::vector<hd::PanelCoordinate>& els) {

@@ -3,7 +3,6 @@
 #include <stdexcept>
 
 #include "articulated_body.h"
-#include "forward_kinematics.h"
 #include "hand_engine.h"
 
 namespace lifeline::hand_engines {

@@ -15,7 +15,7 @@ namespace {
 
 constexpr int kLeft = 0, kRight = 1;
 
-// The panel shapes an element moves (panel.h's chain: the AAH cap rides on the grip).
+// The panel shapes an element moves (world/panel.h's chain: the AAH cap rides on the grip).
 bool moves(hd::PanelCoordinate i, int shape) {
   switch (i) {
     case hd::kRtrn:

@@ -10,11 +10,11 @@
 #include <string>
 
 #include "component.h"
-#include "hand_parameters.h"
 #include "mapping.h"
 #include "script.h"
 #include "trace.h"
 #include "udp_bridge.h"
+#include "world_interface.h"
 
 namespace lifeline::devices {
 namespace {
@@ -46,25 +46,22 @@ class DevicesComponent final : public sdk::Component {
     using sdk::Feedthrough;
     p.parameter("source", source_, "none",
                 "where input comes from: none, script:PATH, trace:PATH or udp:HOST:PORT");
-    for (int i = 0; i < reading_count; ++i)
-      p.output(std::string(reading_name(static_cast<Reading>(i))), readings_[i], "",
-               "panel reading from the operator", Feedthrough::none);
+    world::ReadingRefs readings;
+    for (int i = 0; i < reading_count; ++i) readings[i] = &readings_[i];
+    world_interface::declare_panel_readings(p, sdk::Causality::output, readings);
     p.output("connected", connected_, "a live source is delivering data", Feedthrough::none);
     p.output("packets.received", received_, "bridge: packets accepted", Feedthrough::none);
     p.output("packets.rejected", rejected_, "bridge: packets rejected", Feedthrough::none);
     // After the panel's, so that the older variables keep their value references.
     for (int h = 0; h < kHands; ++h) {
+      namespace wi = world_interface;
       const auto hand = static_cast<Hand>(h);
-      const std::string prefix(hand_prefix(hand));
+      const world::Side side = hand == Hand::left ? world::Side::left : world::Side::right;
       for (int k = 0; k < kHandCoordinates; ++k) {
-        const std::string index = "[" + std::to_string(k + 1) + "]";
-        const bool metres = k < 3;  // r_h; then the wrist's angles and the finger bends
-        p.output(prefix + index, targets_.qd[h][k], metres ? "m" : "rad",
-                 "desired hand coordinate q_d", Feedthrough::none);
+        wi::declare_hand_output(p, side, wi::HandBlock::qd, k, targets_.qd[h][k]);
         // The storage starts at the hand's rest, like the script's evaluation before any move.
         p.variables().back().start = hand_rest(hand, k);
-        p.output(prefix + "_dot" + index, targets_.qd_dot[h][k], metres ? "m/s" : "rad/s",
-                 "desired hand rate", Feedthrough::none);
+        wi::declare_hand_output(p, side, wi::HandBlock::qd_dot, k, targets_.qd_dot[h][k]);
       }
     }
     p.local("time", time_, 0.0, "time of the readings (end of the last step)");

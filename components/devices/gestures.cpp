@@ -6,15 +6,14 @@
 #include <cmath>
 #include <numbers>
 
-#include "hand_parameters.h"
-#include "scene.h"
+#include "world/hand.h"
+#include "world/kinematics.h"
 
 namespace lifeline::devices {
 
-namespace hd = hand_dynamics;
-using hd::JointVector;
-using hd::Mat3;
-using hd::Vec3;
+using world::JointVector;
+using world::Mat3;
+using world::Vec3;
 
 namespace {
 
@@ -22,18 +21,18 @@ constexpr int kThumb = 0;
 constexpr int kIndex = 1;
 constexpr int kMaxGoals = 8;
 
-hd::Side side_of(Hand hand) {
-  return hand == Hand::left ? hd::Side::left : hd::Side::right;
+world::Side side_of(Hand hand) {
+  return hand == Hand::left ? world::Side::left : world::Side::right;
 }
 
-const hd::HandModel& hand_model(Hand hand) {
-  static const hd::HandModel left = hd::make_hand(hd::Side::left);
-  static const hd::HandModel right = hd::make_hand(hd::Side::right);
+const world::HandModel& hand_model(Hand hand) {
+  static const world::HandModel left = world::make_hand(world::Side::left);
+  static const world::HandModel right = world::make_hand(world::Side::right);
   return hand == Hand::left ? left : right;
 }
 
 double fingertip_radius(int finger) {
-  return hd::eva_glove_hand().fingers[finger].phalanges[hd::kPhalangesPerFinger - 1].radius;
+  return world::eva_glove_hand().fingers[finger].phalanges[world::kPhalangesPerFinger - 1].radius;
 }
 
 // ---- Hand shapes (the posture term) ----------------------------------------------------------
@@ -46,11 +45,11 @@ JointVector pointing_posture() {
   JointVector q = JointVector::Zero();
   q[5] = -std::numbers::pi / 2;
   const double thumb[3] = {0.70, 0.85, 1.10};
-  for (int k = 0; k < 3; ++k) q[hd::finger_body(kThumb, k)] = thumb[k];
+  for (int k = 0; k < 3; ++k) q[world::finger_body(kThumb, k)] = thumb[k];
   for (int f : {2, 3, 4}) {
-    q[hd::finger_body(f, 0)] = 1.3;
-    q[hd::finger_body(f, 1)] = 1.5;
-    q[hd::finger_body(f, 2)] = 1.1;
+    q[world::finger_body(f, 0)] = 1.3;
+    q[world::finger_body(f, 1)] = 1.5;
+    q[world::finger_body(f, 2)] = 1.1;
   }
   return q;
 }
@@ -63,28 +62,28 @@ JointVector pinch_posture(Hand hand) {
   const double index[3] = {0.5, 0.5, 0.3};
   const double thumb[3] = {0.4, 0.3, 0.2};
   for (int k = 0; k < 3; ++k) {
-    q[hd::finger_body(kIndex, k)] = index[k];
-    q[hd::finger_body(kThumb, k)] = thumb[k];
+    q[world::finger_body(kIndex, k)] = index[k];
+    q[world::finger_body(kThumb, k)] = thumb[k];
   }
   return q;
 }
 
 // ---- The panel's geometry --------------------------------------------------------------------
 
-const hd::PanelParameters& panel() {
-  return hd::safer_hand_controller();
+const world::PanelParameters& panel() {
+  return world::safer_hand_controller();
 }
 
 // The panel's highest point (smallest z: CCS z points to the feet) at rest, of every shape.
 double panel_top() {
-  const hd::PanelPose pose = hd::panel_pose(panel(), hd::panel_rest(panel()));
+  const world::PanelPose pose = world::panel_pose(panel(), world::panel_rest(panel()));
   double top = 1e9;
-  for (int s = 0; s < hd::kPanelShapes; ++s) {
+  for (int s = 0; s < world::kPanelShapes; ++s) {
     if (pose.is_box[s]) {
-      const hd::Box& b = pose.box[s];
+      const world::Box& b = pose.box[s];
       top = std::min(top, b.center.z() - b.rotation.row(2).cwiseAbs().dot(b.half));
     } else {
-      const hd::Capsule& c = pose.capsule[s];
+      const world::Capsule& c = pose.capsule[s];
       top = std::min(top, std::min(c.a.z(), c.b.z()) - c.radius);
     }
   }
@@ -103,27 +102,27 @@ struct GripFrame {
   Mat3 rotation;
   Vec3 origin;
 };
-GripFrame grip_frame(const hd::PanelVector& q) {
-  const hd::PanelPose pose = hd::panel_pose(panel(), q);
+GripFrame grip_frame(const world::PanelVector& q) {
+  const world::PanelPose pose = world::panel_pose(panel(), q);
   return {pose.grip_rotation, pose.grip_origin};
 }
 
-hd::PanelVector rest_with_grip(const hd::PanelVector& grip) {
-  hd::PanelVector q = hd::panel_rest(panel());
-  for (int i = hd::kJoyX; i <= hd::kJoyRot; ++i) q[i] = grip[i];
+world::PanelVector rest_with_grip(const world::PanelVector& grip) {
+  world::PanelVector q = world::panel_rest(panel());
+  for (int i = world::kJoyX; i <= world::kJoyRot; ++i) q[i] = grip[i];
   return q;
 }
 
 int joystick_coordinate(Reading axis) {
   switch (axis) {
     case Reading::joy_x:
-      return hd::kJoyX;
+      return world::kJoyX;
     case Reading::joy_y:
-      return hd::kJoyY;
+      return world::kJoyY;
     case Reading::joy_z:
-      return hd::kJoyZ;
+      return world::kJoyZ;
     default:
-      return hd::kJoyRot;
+      return world::kJoyRot;
   }
 }
 
@@ -181,7 +180,7 @@ JointVector point_finger(Hand hand, int finger, const Vec3& tip, const Vec3& dir
 // base chain's first three coordinates are r_h in CCS, so a lift is a change of q[3]); and down
 // to the goal, the hand's shape unchanged for the last two.
 void reach_pose(Chain& chain, Hand hand, const HandState& s, const JointVector& goal) {
-  const hd::HandModel& model = hand_model(hand);
+  const world::HandModel& model = hand_model(hand);
   const double up = safe_height(kIndex);
   const Vec3 now = fingertip(model, s.q, kIndex);
   const Vec3 tip = fingertip(model, goal, kIndex);
@@ -210,19 +209,19 @@ struct Target {
 };
 
 Target button(Reading element) {
-  const hd::PanelParameters& p = panel();
+  const world::PanelParameters& p = panel();
   if (element == Reading::rtrn_button) {
-    return {p.rtrn_rest - Vec3(0, 0, p.rtrn_half.z()), -Vec3::UnitZ(), p.elements[hd::kRtrn].upper,
-            0.0};
+    return {p.rtrn_rest - Vec3(0, 0, p.rtrn_half.z()), -Vec3::UnitZ(),
+            p.elements[world::kRtrn].upper, 0.0};
   }
   // The AAH cap sits on the grip, which turns about -y (joy.z) under the press: at the cap's
   // distance from the pivot the turn's stiffness is k / d^2, and the cap's full force (preload
   // plus spring over its travel) tilts it by force / that.
-  const GripFrame g = grip_frame(hd::panel_rest(p));
-  const hd::ElementParameters& cap = p.elements[hd::kAah];
+  const GripFrame g = grip_frame(world::panel_rest(p));
+  const world::ElementParameters& cap = p.elements[world::kAah];
   const double force = cap.preload + cap.stiffness * cap.upper;
   const double arm = p.aah_rest.x();
-  const double tilt = force / (p.elements[hd::kJoyZ].stiffness / (arm * arm));
+  const double tilt = force / (p.elements[world::kJoyZ].stiffness / (arm * arm));
   const Vec3 face = p.aah_rest - Vec3(0, 0, p.aah_half.z());
   return {g.origin + g.rotation * face, -(g.rotation * Vec3::UnitZ()), cap.upper, tilt};
 }
@@ -232,11 +231,12 @@ constexpr double kPressMargin = 0.006;  // m, pressed beyond the travel (and the
 
 // The lever's point the finger pushes, at 80 % of its height with the lever at `angle`.
 Vec3 lever_point(Reading element, double angle) {
-  hd::PanelVector q = hd::panel_rest(panel());
-  const int c = element == Reading::pwr_switch ? hd::kPwr : hd::kMode;
+  world::PanelVector q = world::panel_rest(panel());
+  const int c = element == Reading::pwr_switch ? world::kPwr : world::kMode;
   q[c] = angle;
-  const hd::PanelPose pose = hd::panel_pose(panel(), q);
-  const hd::Capsule& lever = pose.capsule[c == hd::kPwr ? hd::kPwrLever : hd::kModeLever];
+  const world::PanelPose pose = world::panel_pose(panel(), q);
+  const world::Capsule& lever =
+      pose.capsule[c == world::kPwr ? world::kPwrLever : world::kModeLever];
   return lever.a + 0.8 * (lever.b - lever.a);
 }
 
@@ -246,11 +246,11 @@ struct Flip {
   Vec3 push;   // unit
 };
 
-// Flipping on pushes the lever's tip toward +x (panel.h), off toward -x: the fingertip starts
+// Flipping on pushes the lever's tip toward +x (world/panel.h), off toward -x: the fingertip starts
 // clear behind the lever's point at the end it is at and ends 2 cm past that point (the lever
 // goes over its detent well before), as tests/hand_dynamics/scene_test.cpp flips PWR.
 Flip flip_path(Reading element, bool on) {
-  const hd::ElementParameters& e = panel().elements[element == Reading::pwr_switch ? 0 : 1];
+  const world::ElementParameters& e = panel().elements[element == Reading::pwr_switch ? 0 : 1];
   const Vec3 push(on ? 1.0 : -1.0, 0, 0);
   const Vec3 at = lever_point(element, on ? e.lower : e.upper);
   const double r = fingertip_radius(kIndex);
@@ -280,15 +280,15 @@ struct Push {
 };
 
 Push push_path(Reading axis, double sign) {
-  const hd::PanelParameters& p = panel();
-  const GripFrame g = grip_frame(hd::panel_rest(p));
+  const world::PanelParameters& p = panel();
+  const GripFrame g = grip_frame(world::panel_rest(p));
   const double touch = p.grip_radius + fingertip_radius(kIndex);
   const int c = joystick_coordinate(axis);
   const double travel = kDeflectOvershoot * p.elements[c].upper;
   if (axis == Reading::joy_x) {
     // The grip's capsule: from 1 cm in front of the pivot to its length (panel_pose).
-    const hd::PanelPose pose = hd::panel_pose(p, hd::panel_rest(p));
-    const hd::Capsule& grip = pose.capsule[hd::kGrip];
+    const world::PanelPose pose = world::panel_pose(p, world::panel_rest(p));
+    const world::Capsule& grip = pose.capsule[world::kGrip];
     const Vec3 push = sign * (g.rotation * Vec3::UnitX());
     const Vec3 end_point = sign > 0 ? grip.a : grip.b;
     const Vec3 touching = end_point - push * touch;
@@ -307,8 +307,8 @@ Push push_path(Reading axis, double sign) {
 constexpr double kSqueeze = 0.004;   // m
 constexpr double kPinchOpen = 0.02;  // m, each tip's gap from the grip before closing
 
-std::array<PointGoal, 2> pinch_goals(Hand hand, const hd::PanelVector& grip, double open) {
-  const hd::PanelParameters& p = panel();
+std::array<PointGoal, 2> pinch_goals(Hand hand, const world::PanelVector& grip, double open) {
+  const world::PanelParameters& p = panel();
   const GripFrame g = grip_frame(rest_with_grip(grip));
   const double station = p.aah_rest.x() - p.aah_half.x() - fingertip_radius(kIndex) - 0.004;
   // The thumb on the hand's outer side (+y for the right hand), the index on the inner.
@@ -323,7 +323,8 @@ std::array<PointGoal, 2> pinch_goals(Hand hand, const hd::PanelVector& grip, dou
   return {at(kIndex, -1.0), at(kThumb, 1.0)};
 }
 
-JointVector pinch(Hand hand, const hd::PanelVector& grip, double open, const JointVector& start) {
+JointVector pinch(Hand hand, const world::PanelVector& grip, double open,
+                  const JointVector& start) {
   const auto goals = pinch_goals(hand, grip, open);
   const IkResult r = solve_ik(hand_model(hand), goals, pinch_posture(hand), start);
   if (!r.converged) fail("cannot grasp the joystick (" + std::to_string(1e3 * r.error) + " mm)");
@@ -337,7 +338,7 @@ JointVector pinch(Hand hand, const hd::PanelVector& grip, double open, const Joi
 //
 // The squeeze is a force, not a depth: the tips are first placed on the grip's surface (IK),
 // then each finger's joints are offset by K^-1 J^T F, the joint displacement at which the
-// hand's own PD stiffness K (hand_dynamics' default_gains) pushes the tip with F = kGripForce
+// hand's own PD stiffness K (world's tracking_stiffness) pushes the tip with F = kGripForce
 // (gestures.h) toward the grip's axis. The two forces are then equal and opposite whatever the
 // fingers' stiffness, so closing the hand does not shove the grip sideways, and the friction they
 // give, 2 mu kGripForce, carries the grip along every axis.
@@ -350,36 +351,36 @@ constexpr double kTipStation = 0.033;  // m, grip x of the thumb's and the littl
 
 JointVector grasp_posture() {
   JointVector q = JointVector::Zero();
-  for (int f : {kIndex, 2, 3}) q[hd::finger_body(f, 0)] = 0.0;
+  for (int f : {kIndex, 2, 3}) q[world::finger_body(f, 0)] = 0.0;
   const double little[3] = {0.6, 0.2, 0.1};
   const double thumb[3] = {0.4, 0.3, 0.3};
   for (int k = 0; k < 3; ++k) {
-    q[hd::finger_body(kLittle, k)] = little[k];
-    q[hd::finger_body(kThumb, k)] = thumb[k];
+    q[world::finger_body(kLittle, k)] = little[k];
+    q[world::finger_body(kThumb, k)] = thumb[k];
   }
   return q;
 }
 
 // Offsets `finger`'s joints of q so that its PD stiffness pushes the tip with `force` (CCS).
-void press_with(const hd::HandModel& model, int finger, const Vec3& force, JointVector& q) {
-  const hd::HandGains gains = hd::default_gains(model);  // planning time: not per step
-  hd::HandData d;
+void press_with(const world::HandModel& model, int finger, const Vec3& force, JointVector& q) {
+  const JointVector stiffness = world::tracking_stiffness();
+  world::HandKinematics d;
   d.q = q;
-  hd::forward_kinematics(model, d);
+  world::forward_kinematics(model, d);
   const int body = fingertip_body(finger);
-  const Vec3 at = hd::body_point(d, body, fingertip_in_body(finger));
+  const Vec3 at = world::body_point(d, body, fingertip_in_body(finger));
   JointVector torque = JointVector::Zero();
   for (int a = 0; a < 3; ++a)
-    torque += force[a] * hd::point_jacobian_row(model, d, body, at, Vec3::Unit(a));
-  for (int k = 0; k < hd::kPhalangesPerFinger; ++k) {
-    const int j = hd::finger_body(finger, k);
-    q[j] += torque[j] / gains.stiffness[j];
+    torque += force[a] * world::point_jacobian_row(model, d, body, at, Vec3::Unit(a));
+  for (int k = 0; k < world::kPhalangesPerFinger; ++k) {
+    const int j = world::finger_body(finger, k);
+    q[j] += torque[j] / stiffness[j];
   }
 }
 
 // The touching pose q with the squeeze added: the thumb and the little finger each pushing
 // kGripForce toward the grip's axis at `grip`.
-JointVector squeezed(Hand hand, const hd::PanelVector& grip, JointVector q) {
+JointVector squeezed(Hand hand, const world::PanelVector& grip, JointVector q) {
   const GripFrame g = grip_frame(rest_with_grip(grip));
   const double thumb_side = hand == Hand::left ? 1.0 : -1.0;
   const Vec3 inward = g.rotation * Vec3(0, -thumb_side, 0);  // from the thumb's side
@@ -389,16 +390,16 @@ JointVector squeezed(Hand hand, const hd::PanelVector& grip, JointVector q) {
 }
 
 // The hand around the grip at `grip`, the tips `open` clear of its surface (0: on it).
-JointVector grasp_pose(Hand hand, const hd::PanelVector& grip, double open,
+JointVector grasp_pose(Hand hand, const world::PanelVector& grip, double open,
                        const JointVector& start) {
-  const hd::PanelParameters& p = panel();
+  const world::PanelParameters& p = panel();
   const GripFrame g = grip_frame(rest_with_grip(grip));
   const double thumb_side = hand == Hand::left ? 1.0 : -1.0;
   const auto in_ccs = [&](const Vec3& v) -> Vec3 { return g.origin + g.rotation * v; };
   const Vec3 wrist(-kWristBehind, 0.0, -kPalmAbove);
   // The wrist's position; the palm's turn (near flat, the posture's) is the fingers' choice.
   std::array<PointGoal, 3> goals;
-  goals[0] = {hd::kPalm, Vec3::Zero(), in_ccs(wrist), 1.0};
+  goals[0] = {world::kPalm, Vec3::Zero(), in_ccs(wrist), 1.0};
   const auto tip = [&](int finger, double side) {
     const double d = p.grip_radius + fingertip_radius(finger) + open;
     return PointGoal{fingertip_body(finger), fingertip_in_body(finger),
@@ -414,13 +415,13 @@ JointVector grasp_pose(Hand hand, const hd::PanelVector& grip, double open,
 // The holding hand carried rigidly with the grip from its rest to `grip`: points of the palm
 // and the two touching tips (`grasp`, without the squeeze), moved by the grip's motion, solved
 // from the hand's pose; then squeezing again across the moved grip.
-JointVector carried(Hand hand, const JointVector& grasp, const hd::PanelVector& grip,
+JointVector carried(Hand hand, const JointVector& grasp, const world::PanelVector& grip,
                     const JointVector& start) {
-  const hd::HandModel& model = hand_model(hand);
-  hd::HandData d;
+  const world::HandModel& model = hand_model(hand);
+  world::HandKinematics d;
   d.q = grasp;
-  hd::forward_kinematics(model, d);
-  const GripFrame from = grip_frame(hd::panel_rest(panel()));
+  world::forward_kinematics(model, d);
+  const GripFrame from = grip_frame(world::panel_rest(panel()));
   const GripFrame to = grip_frame(rest_with_grip(grip));
   const auto moved = [&](const Vec3& x) -> Vec3 {
     return to.origin + to.rotation * from.rotation.transpose() * (x - from.origin);
@@ -428,11 +429,11 @@ JointVector carried(Hand hand, const JointVector& grasp, const hd::PanelVector& 
   std::array<PointGoal, 5> goals;
   const Vec3 palm[3] = {Vec3::Zero(), Vec3(0.08, 0, 0), Vec3(0, 0.05, 0)};
   for (int i = 0; i < 3; ++i)
-    goals[i] = {hd::kPalm, palm[i], moved(hd::body_point(d, hd::kPalm, palm[i])), 1.0};
+    goals[i] = {world::kPalm, palm[i], moved(world::body_point(d, world::kPalm, palm[i])), 1.0};
   for (int i = 0; i < 2; ++i) {
     const int f = i == 0 ? kLittle : kThumb;
     goals[3 + i] = {fingertip_body(f), fingertip_in_body(f),
-                    moved(hd::body_point(d, fingertip_body(f), fingertip_in_body(f))), 1.0};
+                    moved(world::body_point(d, fingertip_body(f), fingertip_in_body(f))), 1.0};
   }
   const IkResult r = solve_ik(model, goals, grasp, start);
   if (!r.converged) fail("cannot follow the grip (" + std::to_string(1e3 * r.error) + " mm)");
@@ -444,26 +445,27 @@ JointVector carried(Hand hand, const JointVector& grasp, const hd::PanelVector& 
 // ---- Inverse kinematics ------------------------------------------------------------------
 
 int fingertip_body(int finger) {
-  return hd::finger_body(finger, hd::kPhalangesPerFinger - 1);
+  return world::finger_body(finger, world::kPhalangesPerFinger - 1);
 }
 
 Vec3 fingertip_in_body(int finger) {
-  return Vec3(hd::eva_glove_hand().fingers[finger].phalanges[hd::kPhalangesPerFinger - 1].length, 0,
-              0);
+  return Vec3(
+      world::eva_glove_hand().fingers[finger].phalanges[world::kPhalangesPerFinger - 1].length, 0,
+      0);
 }
 
-Vec3 fingertip(const hd::HandModel& model, const JointVector& q, int finger) {
-  hd::HandData d;
+Vec3 fingertip(const world::HandModel& model, const JointVector& q, int finger) {
+  world::HandKinematics d;
   d.q = q;
-  hd::forward_kinematics(model, d);
-  return hd::body_point(d, fingertip_body(finger), fingertip_in_body(finger));
+  world::forward_kinematics(model, d);
+  return world::body_point(d, fingertip_body(finger), fingertip_in_body(finger));
 }
 
-Vec3 fingertip_direction(const hd::HandModel& model, const JointVector& q, int finger) {
-  hd::HandData d;
+Vec3 fingertip_direction(const world::HandModel& model, const JointVector& q, int finger) {
+  world::HandKinematics d;
   d.q = q;
-  hd::forward_kinematics(model, d);
-  return hd::body_rotation(d, fingertip_body(finger)).col(0);
+  world::forward_kinematics(model, d);
+  return world::body_rotation(d, fingertip_body(finger)).col(0);
 }
 
 std::array<PointGoal, 2> fingertip_goals(int finger, const Vec3& tip, const Vec3& direction) {
@@ -473,36 +475,37 @@ std::array<PointGoal, 2> fingertip_goals(int finger, const Vec3& tip, const Vec3
                     1.0}};
 }
 
-IkResult solve_ik(const hd::HandModel& model, std::span<const PointGoal> goals,
+IkResult solve_ik(const world::HandModel& model, std::span<const PointGoal> goals,
                   const JointVector& posture, const JointVector& start, const IkSettings& s) {
-  using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, hd::kDof, Eigen::RowMajor, 3 * kMaxGoals>;
+  using RowMatrix =
+      Eigen::Matrix<double, Eigen::Dynamic, world::kDof, Eigen::RowMajor, 3 * kMaxGoals>;
   using TaskVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3 * kMaxGoals>;
   using TaskMatrix =
       Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3 * kMaxGoals, 3 * kMaxGoals>;
   const int n_goals = std::min(static_cast<int>(goals.size()), kMaxGoals);
   const int rows = 3 * n_goals;
   IkResult result;
-  hd::HandData d;
+  world::HandKinematics d;
   d.q = start;
-  RowMatrix j(rows, hd::kDof);
+  RowMatrix j(rows, world::kDof);
   TaskVector e(rows);
   const auto clamp_to_limits = [&](JointVector& q) {
-    for (int i = 0; i < hd::kDof; ++i)
+    for (int i = 0; i < world::kDof; ++i)
       q[i] = std::clamp(q[i], model.body(i).lower_limit, model.body(i).upper_limit);
   };
   clamp_to_limits(d.q);
   for (int it = 0;; ++it) {
-    hd::forward_kinematics(model, d);
+    world::forward_kinematics(model, d);
     double worst = 0;
     for (int g = 0; g < n_goals; ++g) {
       const PointGoal& goal = goals[static_cast<std::size_t>(g)];
-      const Vec3 at = hd::body_point(d, goal.body, goal.point_in_body);
+      const Vec3 at = world::body_point(d, goal.body, goal.point_in_body);
       const Vec3 error = goal.target - at;
       worst = std::max(worst, error.norm());
       for (int a = 0; a < 3; ++a) {
         j.row(3 * g + a) =
             goal.weight *
-            hd::point_jacobian_row(model, d, goal.body, at, Vec3::Unit(a)).transpose();
+            world::point_jacobian_row(model, d, goal.body, at, Vec3::Unit(a)).transpose();
         e[3 * g + a] = goal.weight * error[a];
       }
     }
@@ -536,7 +539,7 @@ IkResult solve_ik(const hd::HandModel& model, std::span<const PointGoal> goals,
 
 HandState rest_state(Hand hand) {
   HandState s;
-  s.q = hd::neutral_pose(side_of(hand));
+  s.q = world::neutral_pose(side_of(hand));
   return s;
 }
 
@@ -561,7 +564,7 @@ double gesture_duration(const Gesture& g) {
 }
 
 double plan_gesture(const Gesture& g, HandState& s, std::vector<HandMove>& moves) {
-  const hd::HandModel& model = hand_model(g.hand);
+  const world::HandModel& model = hand_model(g.hand);
   Chain chain(g, s, moves);
   const bool needs_free_hand = g.kind == GestureKind::reach || g.kind == GestureKind::press ||
                                g.kind == GestureKind::flip || g.kind == GestureKind::grasp ||

@@ -2,7 +2,7 @@
 // and push it forward", turned into hand targets q_d that make hand_dynamics' gloved fingers
 // really operate the panel. Two parts:
 //
-// Inverse kinematics on the hand model (hand_dynamics' tree and tables, never copies): damped
+// Inverse kinematics on the hand model (world's tree and tables, never copies): damped
 // least squares on points of the hand's bodies (point_jacobian_row), one row per CCS axis, with
 // a posture term in the task's null space that keeps the fingers in a natural shape for the
 // gesture (a pointing hand, a pinch), the finger joints clamped to their limits. Deterministic:
@@ -13,8 +13,8 @@
 // acceleration continuous, the rate 0 at every key pose). Paths avoid the panel: the hand first
 // rises to a safe height above the panel's highest point, then goes over, then down.
 //
-// The geometry comes from hand_dynamics (eva_glove_hand, safer_hand_controller, panel_pose);
-// where a gesture aims is said at each gesture in gestures.cpp.
+// The geometry comes from world/ (eva_glove_hand, safer_hand_controller, panel_pose); where a
+// gesture aims is said at each gesture in gestures.cpp.
 #pragma once
 
 #include <array>
@@ -23,10 +23,9 @@
 #include <string>
 #include <vector>
 
-#include "forward_kinematics.h"
-#include "hand_model.h"
-#include "panel.h"
 #include "script.h"
+#include "world/hand_model.h"
+#include "world/panel.h"
 
 namespace lifeline::devices {
 
@@ -35,8 +34,8 @@ namespace lifeline::devices {
 // A point fixed in a body (body frame) that should come to `target` (CCS).
 struct PointGoal {
   int body = 0;
-  hand_dynamics::Vec3 point_in_body = hand_dynamics::Vec3::Zero();
-  hand_dynamics::Vec3 target = hand_dynamics::Vec3::Zero();
+  world::Vec3 point_in_body = world::Vec3::Zero();
+  world::Vec3 target = world::Vec3::Zero();
   double weight = 1.0;
 };
 
@@ -50,7 +49,7 @@ struct IkSettings {
 };
 
 struct IkResult {
-  hand_dynamics::JointVector q = hand_dynamics::JointVector::Zero();
+  world::JointVector q = world::JointVector::Zero();
   double error = 0;  // m, the largest distance of a goal point from its target
   int iterations = 0;
   bool converged = false;
@@ -58,24 +57,23 @@ struct IkResult {
 
 // Solves for q from `start`, the finger joints kept within their limits, the null space drawn
 // toward `posture`. At most 8 goals.
-IkResult solve_ik(const hand_dynamics::HandModel& model, std::span<const PointGoal> goals,
-                  const hand_dynamics::JointVector& posture,
-                  const hand_dynamics::JointVector& start, const IkSettings& settings = {});
+IkResult solve_ik(const world::HandModel& model, std::span<const PointGoal> goals,
+                  const world::JointVector& posture, const world::JointVector& start,
+                  const IkSettings& settings = {});
 
 // The fingertip of a finger (0 thumb .. 4 little): its distal phalanx's end, the centre of the
 // capsule's cap, in the distal body's frame; and the body.
 int fingertip_body(int finger);
-hand_dynamics::Vec3 fingertip_in_body(int finger);
-hand_dynamics::Vec3 fingertip(const hand_dynamics::HandModel& model,
-                              const hand_dynamics::JointVector& q, int finger);
+world::Vec3 fingertip_in_body(int finger);
+world::Vec3 fingertip(const world::HandModel& model, const world::JointVector& q, int finger);
 // Where the fingertip points (the distal phalanx's x in CCS).
-hand_dynamics::Vec3 fingertip_direction(const hand_dynamics::HandModel& model,
-                                        const hand_dynamics::JointVector& q, int finger);
+world::Vec3 fingertip_direction(const world::HandModel& model, const world::JointVector& q,
+                                int finger);
 
 // The two goals that put `finger`'s tip at `tip` pointing along `direction` (unit): the tip,
 // and the distal phalanx's joint one phalanx length behind it.
-std::array<PointGoal, 2> fingertip_goals(int finger, const hand_dynamics::Vec3& tip,
-                                         const hand_dynamics::Vec3& direction);
+std::array<PointGoal, 2> fingertip_goals(int finger, const world::Vec3& tip,
+                                         const world::Vec3& direction);
 
 // ---- Gestures ----------------------------------------------------------------------------
 
@@ -112,12 +110,12 @@ inline constexpr double kGripForce = 10.0;  // N
 
 // Where a hand is between gestures: its last key pose and what it holds.
 struct HandState {
-  hand_dynamics::JointVector q = hand_dynamics::JointVector::Zero();
+  world::JointVector q = world::JointVector::Zero();
   bool holding = false;
   // While holding: the pose touching the grip at rest (without the squeeze), and the commanded
-  // grip coordinates (kJoyX .. kJoyRot of hand_dynamics::PanelVector).
-  hand_dynamics::JointVector grasp = hand_dynamics::JointVector::Zero();
-  hand_dynamics::PanelVector grip = hand_dynamics::PanelVector::Zero();
+  // grip coordinates (kJoyX .. kJoyRot of world::PanelVector).
+  world::JointVector grasp = world::JointVector::Zero();
+  world::PanelVector grip = world::PanelVector::Zero();
 };
 
 HandState rest_state(Hand hand);

@@ -8,7 +8,7 @@
 
 #include <Eigen/Geometry>
 
-#include "hand_parameters.h"
+#include "world/hand.h"
 
 namespace lifeline::devices {
 
@@ -129,11 +129,11 @@ MappingParameters make_figure2_mapping() {
   m.mount[0] = mirrored(right);
   m.mount[1] = right;
   // The table's limits, read rather than copied, so that a change there carries over (M2).
-  const auto& hand = hand_dynamics::eva_glove_hand();
-  for (int f = 0; f < hand_dynamics::kFingerCount; ++f) {
-    for (int k = 0; k < hand_dynamics::kPhalangesPerFinger; ++k) {
+  const auto& hand = world::eva_glove_hand();
+  for (int f = 0; f < world::kFingerCount; ++f) {
+    for (int k = 0; k < world::kPhalangesPerFinger; ++k) {
       const auto& phalanx = hand.fingers[f].phalanges[k];
-      const int j = f * hand_dynamics::kPhalangesPerFinger + k;
+      const int j = f * world::kPhalangesPerFinger + k;
       m.flex_lower[j] = phalanx.lower_limit;
       m.flex_upper[j] = phalanx.upper_limit;
     }

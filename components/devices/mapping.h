@@ -3,7 +3,7 @@
 //
 // Hand pose. Manus gloves give finger bends but no position, so the Touch controller strapped
 // on the back of the hand over the glove (seed paper, section 2, figure 2) carries the hand's
-// pose. The controller frame C sits at a fixed pose in the hand frame H (hand_parameters.h:
+// pose. The controller frame C sits at a fixed pose in the hand frame H (world/hand.h:
 // origin at the wrist centre, palm toward +z, fingers along +x at zero angles):
 //
 //   p_H = R_offset p_C + t_offset      (R_offset: controller -> hand, t_offset: C's origin in H)
@@ -17,7 +17,7 @@
 //
 //   alpha = lower + f (upper - lower),                                                    (M2)
 //
-// lower and upper the joint's limits in hand_dynamics' table (eva_glove_hand()). The head's
+// lower and upper the joint's limits in world's hand table (eva_glove_hand()). The head's
 // angles solve R_head = Rz(yaw) Ry(pitch) Rx(roll) for the headset's orientation (ICD.md).
 //
 // Angle conventions. Without a previous pose the principal branch is returned: theta, psi,
@@ -46,7 +46,7 @@ struct ControllerMount {
   std::array<double, 4> rotation{1, 0, 0, 0};  // unit quaternion w, x, y, z: R_offset, C -> H
 };
 
-// The left hand is the mirror image of the right in the x-z plane (hand_parameters.h), and so
+// The left hand is the mirror image of the right in the x-z plane (world/hand.h), and so
 // is its strapped controller: points t -> M t, rotations R -> M R M, M = diag(1, -1, 1).
 ControllerMount mirrored(const ControllerMount& mount);
 

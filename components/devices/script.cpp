@@ -13,15 +13,16 @@
 #include <numbers>
 
 #include "gestures.h"
-#include "hand_parameters.h"
+#include "world/hand.h"
+#include "world/panel.h"
 
 namespace lifeline::devices {
 
 namespace {
 
-// ICD.md panel names, in the order of Reading.
-constexpr std::array<std::string_view, reading_count> kReadingNames{
-    "pwr_switch", "mode_switch", "joy.x", "joy.y", "joy.z", "joy.rot", "aah_button", "rtrn_button"};
+// The panel's names (world/panel.h), in the order of Reading.
+constexpr const auto& kReadingNames = world::kReadingNames;
+static_assert(kReadingNames.size() == reading_count);
 
 bool is_joystick(Reading r) {
   return r == Reading::joy_x || r == Reading::joy_y || r == Reading::joy_z || r == Reading::joy_rot;
@@ -457,12 +458,6 @@ void expand_gestures(Script& script, std::vector<Gesture>& gestures, std::string
 
 }  // namespace
 
-std::string_view reading_name(Reading r) {
-  const int i = static_cast<int>(r);
-  if (i < 0 || i >= reading_count) return "?";
-  return kReadingNames[static_cast<std::size_t>(i)];
-}
-
 bool parse_reading(std::string_view name, Reading& out) {
   for (int i = 0; i < reading_count; ++i) {
     if (kReadingNames[static_cast<std::size_t>(i)] == name) {
@@ -482,8 +477,8 @@ bool parse_hand_coordinate(std::string_view name, Hand& hand, int& coordinate) {
 }
 
 double hand_rest(Hand hand, int coordinate) {
-  namespace hd = hand_dynamics;
-  return hd::neutral_pose(hand == Hand::left ? hd::Side::left : hd::Side::right)[coordinate];
+  return world::neutral_pose(hand == Hand::left ? world::Side::left
+                                                : world::Side::right)[coordinate];
 }
 
 Script parse_script(std::string_view text, std::string_view source_name) {

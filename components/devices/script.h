@@ -69,23 +69,17 @@
 #include <string_view>
 #include <vector>
 
+#include "world/panel.h"
+
 namespace lifeline::devices {
 
-enum class Reading : int {
-  pwr_switch,
-  mode_switch,
-  joy_x,
-  joy_y,
-  joy_z,
-  joy_rot,
-  aah_button,
-  rtrn_button,
-  count
-};
-constexpr int reading_count = static_cast<int>(Reading::count);
+// The panel's readings (world/panel.h).
+using Reading = world::Reading;
+constexpr int reading_count = world::kReadingCount;
 
-// The ICD name of a reading ("joy.x"), and the reverse lookup (false if unknown).
-std::string_view reading_name(Reading r);
+// The name of a reading ("joy.x", world::reading_name), and the reverse lookup (false if
+// unknown).
+using world::reading_name;
 bool parse_reading(std::string_view name, Reading& out);
 
 struct ScriptEvent {
@@ -106,9 +100,8 @@ inline constexpr int kHandCoordinates = 21;
 std::string_view hand_prefix(Hand hand);
 bool parse_hand_coordinate(std::string_view name, Hand& hand, int& coordinate);
 
-// Where the targets start: hand_dynamics' neutral pose (its fmu.cpp, neutral_pose), away from
-// the panel with the fingers slightly curled. The devices do not link hand_dynamics, so the
-// numbers are repeated here; a change there must be made here too.
+// Where the targets start: world's neutral pose (world/hand.h, neutral_pose), away from the
+// panel with the fingers slightly curled, where hand_dynamics' hands start too.
 double hand_rest(Hand hand, int coordinate);  // coordinate 0-based
 
 // How a move goes from `from` to `to`: at a constant rate, or minimum-jerk (s = 10 u^3 -

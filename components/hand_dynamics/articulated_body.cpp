@@ -1,7 +1,5 @@
 #include "articulated_body.h"
 
-#include "forward_kinematics.h"
-
 namespace lifeline::hand_dynamics {
 
 void forward_dynamics(const HandModel& model, HandData& data, const JointVector& tau,

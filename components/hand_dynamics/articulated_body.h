@@ -3,7 +3,7 @@
 // delassus.h reuses for M^-1 J^T.
 #pragma once
 
-#include "hand_model.h"
+#include "hand_data.h"
 
 namespace lifeline::hand_dynamics {
 

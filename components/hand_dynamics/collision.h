@@ -11,19 +11,12 @@
 #pragma once
 
 #include "spatial.h"
+#include "world/shapes.h"
 
 namespace lifeline::hand_dynamics {
 
-struct Capsule {
-  Vec3 a, b;  // the segment a-b, all in one frame
-  double radius;
-};
-
-struct Box {
-  Vec3 center;
-  Mat3 rotation;  // columns: the box axes (orthonormal)
-  Vec3 half;      // half extents along those axes
-};
+using world::Box;
+using world::Capsule;
 
 struct ContactPoint {
   Vec3 point;    // on the surface of the second shape (the obstacle)

@@ -3,7 +3,7 @@
 // kinetic energy 1/2 qd^T M qd in tests; not on the per-step path (which never forms M).
 #pragma once
 
-#include "hand_model.h"
+#include "hand_data.h"
 
 namespace lifeline::hand_dynamics {
 

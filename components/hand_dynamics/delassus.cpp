@@ -4,8 +4,6 @@
 #include <cstdint>
 #include <numbers>
 
-#include "forward_kinematics.h"
-
 namespace lifeline::hand_dynamics {
 namespace {
 

@@ -7,7 +7,7 @@
 
 #include <array>
 
-#include "hand_model.h"
+#include "hand_data.h"
 #include "projected_gauss_seidel.h"
 
 namespace lifeline::hand_dynamics {

@@ -1,16 +1,15 @@
-// hand_dynamics as an FMU: the variables of ICD.md bound to the scene's data. A communication
-// step of h runs h / dt scene steps; within it the targets move on with their rates,
+// hand_dynamics as an FMU: its variables (docs/interfaces.md) bound to the scene's data. A
+// communication step of h runs h / dt scene steps; within it the targets move on with their rates,
 // q_d + tau qd_d, so a hand keeps up with a glove between two samples.
 #include <cmath>
 #include <string>
 
 #include "component.h"
 #include "scene.h"
+#include "world_interface.h"
 
 namespace lifeline::hand_dynamics {
 namespace {
-
-constexpr const char* kSide[] = {"left", "right"};
 
 class HandDynamicsComponent final : public sdk::Component {
  public:
@@ -22,32 +21,18 @@ class HandDynamicsComponent final : public sdk::Component {
 
   void declare(sdk::Ports& p) override {
     using sdk::Feedthrough;
+    namespace wi = world_interface;
     for (int h = 0; h < 2; ++h) {
-      const std::string side = kSide[h];
-      const JointVector rest = neutral_pose(h == 0 ? Side::left : Side::right);
+      const Side side = h == 0 ? Side::left : Side::right;
+      const JointVector rest = neutral_pose(side);
       for (int i = 0; i < kDof; ++i) {
-        const std::string index = "[" + std::to_string(i + 1) + "]";
-        const char* unit = i < 3 ? "m" : "rad";
-        const char* rate = i < 3 ? "m/s" : "rad/s";
-        p.input(side + ".qd" + index, data_.q_desired[h][i], rest[i], unit,
-                "desired coordinate q_d (7)");
-        p.input(side + ".qd_dot" + index, target_rate_[h][i], 0.0, rate, "desired rate (7)");
-        p.output(side + ".q" + index, data_.hands[h].q[i], unit, "simulated coordinate",
-                 Feedthrough::none);
-        p.output(side + ".q_dot" + index, data_.hands[h].qd[i], rate, "simulated rate",
-                 Feedthrough::none);
+        wi::declare_hand_input(p, side, wi::HandBlock::qd, i, data_.q_desired[h][i], rest[i]);
+        wi::declare_hand_input(p, side, wi::HandBlock::qd_dot, i, target_rate_[h][i], 0.0);
+        wi::declare_hand_output(p, side, wi::HandBlock::q, i, data_.hands[h].q[i]);
+        wi::declare_hand_output(p, side, wi::HandBlock::q_dot, i, data_.hands[h].qd[i]);
       }
     }
-    p.output("pwr_switch", readings_.pwr_switch, "", "PWR lever in [0,1]", Feedthrough::none);
-    p.output("mode_switch", readings_.mode_switch, "", "MODE lever in [0,1]", Feedthrough::none);
-    p.output("joy.x", readings_.joy_x, "", "joystick X displacement in [-1,1]", Feedthrough::none);
-    p.output("joy.y", readings_.joy_y, "", "joystick turn about Z in [-1,1]", Feedthrough::none);
-    p.output("joy.z", readings_.joy_z, "", "joystick turn about Y in [-1,1]", Feedthrough::none);
-    p.output("joy.rot", readings_.joy_rot, "", "joystick twist about X in [-1,1]",
-             Feedthrough::none);
-    p.output("aah_button", readings_.aah_button, "", "attitude-hold cap in [0,1]",
-             Feedthrough::none);
-    p.output("rtrn_button", readings_.rtrn_button, "", "RTRN cap in [0,1]", Feedthrough::none);
+    wi::declare_panel_readings(p, sdk::Causality::output, world::reading_refs(readings_));
     p.output("contacts", data_.contacts, "active contact points in the last step",
              Feedthrough::none);
     p.output("solver.iterations", data_.iterations, "PGS sweeps in the last step",
@@ -65,7 +50,8 @@ class HandDynamicsComponent final : public sdk::Component {
                 "PGS stops below this residual");
 
     for (int i = 0; i < kPanelCoordinates; ++i) {
-      const std::string name = std::string("panel.") + model_.panel.elements[i].name;
+      const std::string name =
+          "panel." + std::string(world::reading_name(model_.panel.elements[i].reading));
       p.local(name + ".position", data_.panel_q[i], panel_rest(model_.panel)[i],
               "element coordinate (m or rad)");
       p.local(name + ".velocity", data_.panel_qd[i], 0.0, "element rate");

@@ -3,7 +3,7 @@
 // (with qdd = 0 it gives the bias C qd + g) and nothing else; not on the per-step path.
 #pragma once
 
-#include "hand_model.h"
+#include "hand_data.h"
 
 namespace lifeline::hand_dynamics {
 

@@ -6,7 +6,6 @@
 #include "articulated_body.h"
 #include "crba.h"
 #include "delassus.h"
-#include "forward_kinematics.h"
 #include "semi_implicit_euler.h"
 
 namespace lifeline::hand_dynamics {
@@ -63,34 +62,9 @@ struct Rows {
 HandGains default_gains(const HandModel& model) {
   HandGains g;
   const JointMatrix m = mass_matrix(model, JointVector::Zero());
-  for (int i = 0; i < kDof; ++i) {
-    double kp;
-    if (i < 3)
-      kp = 3000.0;  // N/m: 5 N of press for a target 1.7 mm inside a surface
-    else if (i < kBaseDof)
-      kp = 20.0;  // N m/rad, the wrist
-    else
-      kp = (i - kBaseDof) % kPhalangesPerFinger == 0 ? 3.0 : 1.5;  // knuckle; middle, distal
-    g.stiffness[i] = kp;
-    g.damping[i] = 2.0 * std::sqrt(kp * m(i, i));
-  }
+  g.stiffness = world::tracking_stiffness();
+  for (int i = 0; i < kDof; ++i) g.damping[i] = 2.0 * std::sqrt(g.stiffness[i] * m(i, i));
   return g;
-}
-
-std::array<HandCapsule, kHandCapsules> hand_capsules(const HandParameters& p) {
-  std::array<HandCapsule, kHandCapsules> c{};
-  const double r = 0.5 * p.palm_thickness;
-  const double y = 0.25 * p.palm_width;
-  // Two capsules along the palm from the wrist to the knuckles, side by side.
-  c[0] = {kPalm, Vec3(r, -y, 0.0), Vec3(p.palm_length - r, -y, 0.0), r};
-  c[1] = {kPalm, Vec3(r, y, 0.0), Vec3(p.palm_length - r, y, 0.0), r};
-  int k = 2;
-  for (int f = 0; f < kFingerCount; ++f)
-    for (int j = 0; j < kPhalangesPerFinger; ++j) {
-      const PhalanxParameters& ph = p.fingers[f].phalanges[j];
-      c[k++] = {finger_body(f, j), Vec3::Zero(), Vec3(ph.length, 0.0, 0.0), ph.radius};
-    }
-  return c;
 }
 
 SceneModel::SceneModel()

@@ -20,31 +20,34 @@
 #include <array>
 
 #include "collision.h"
-#include "hand_model.h"
-#include "hand_parameters.h"
-#include "panel.h"
+#include "hand_data.h"
+#include "panel_elements.h"
 #include "projected_gauss_seidel.h"
+#include "world/panel.h"
 
 namespace lifeline::hand_dynamics {
+
+using world::panel_coordinates;
+using world::panel_point_jacobian;
+using world::panel_pose;
+using world::panel_readings;
+using world::panel_rest;
+using world::PanelCoordinate;
+using world::PanelPose;
+using world::PanelReadings;
+using world::PanelShape;
+using world::safer_hand_controller;
+using enum world::PanelCoordinate;
+using enum world::PanelShape;
 
 struct HandGains {
   JointVector stiffness = JointVector::Zero();  // N/m, N m/rad
   JointVector damping = JointVector::Zero();    // N s/m, N m s/rad
 };
 
-// A grip strong enough to press the panel (a fingertip press of several newtons against a
-// 1 cm target offset), each joint damped critically for its own inertia at the neutral pose.
+// world's tracking stiffness (strong enough to press the panel), each joint damped critically
+// for its own inertia at q = 0.
 HandGains default_gains(const HandModel& model);
-
-// The collision shapes of a hand: capsules fixed in bodies (two across the palm, one per
-// phalanx), from the parameter table.
-struct HandCapsule {
-  int body;
-  Vec3 a, b;  // in the body's frame
-  double radius;
-};
-inline constexpr int kHandCapsules = 2 + kFingerDof;
-std::array<HandCapsule, kHandCapsules> hand_capsules(const HandParameters& p);
 
 struct SceneSettings {
   double dt = 1e-3;  // s, one step; the FMU takes as many as a communication step holds

@@ -4,7 +4,7 @@
 #pragma once
 
 #include "delassus.h"
-#include "hand_model.h"
+#include "hand_data.h"
 #include "projected_gauss_seidel.h"
 
 namespace lifeline::hand_dynamics {

@@ -3,6 +3,7 @@
 
 #include "component.h"
 #include "panel_logic.h"
+#include "world_interface.h"
 
 namespace lifeline::panel_logic {
 namespace {
@@ -25,14 +26,7 @@ class PanelLogicComponent final : public sdk::Component {
   void declare(sdk::Ports& p) override {
     using sdk::Feedthrough;
     const Parameters d;
-    p.input("pwr_switch", in_.pwr_switch, 0.0, "", "PWR toggle in [0,1]; on above 0.5");
-    p.input("mode_switch", in_.mode_switch, 0.0, "", "MODE toggle in [0,1]; TRAN above 0.5");
-    p.input("joy.x", in_.joy_x, 0.0, "", "joystick X displacement in [-1,1]");
-    p.input("joy.y", in_.joy_y, 0.0, "", "joystick Y displacement in [-1,1]");
-    p.input("joy.z", in_.joy_z, 0.0, "", "joystick rotation Z in [-1,1]");
-    p.input("joy.rot", in_.joy_rot, 0.0, "", "joystick rotation about X (Rot) in [-1,1]");
-    p.input("aah_button", in_.aah_button, 0.0, "", "attitude-hold button in [0,1]");
-    p.input("rtrn_button", in_.rtrn_button, 0.0, "", "RTRN button in [0,1]");
+    world_interface::declare_panel_readings(p, sdk::Causality::input, world::reading_refs(in_));
     for (int i = 0; i < 3; ++i)
       p.input(std::string("r.") + kXyz[i], in_.r[i], 0.0, "m", "sensed position in WCS");
     for (int i = 0; i < 3; ++i)

@@ -8,7 +8,8 @@
 
 #include "component.h"
 #include "frame_pipeline.h"
-#include "hand_parameters.h"
+#include "world/hand.h"
+#include "world_interface.h"
 
 namespace lifeline::stereo_render {
 namespace {
@@ -47,23 +48,15 @@ class StereoRenderComponent final : public sdk::Component {
     for (int i = 0; i < 4; ++i)
       p.input(std::string("q.") + kWxyz[i], quat_part(state_.q, i), i == 0 ? 1.0 : 0.0, "",
               "cosmonaut attitude, LCS -> WCS");
+    namespace wi = world_interface;
     for (int h = 0; h < 2; ++h) {
-      const auto side = h == 0 ? hand_dynamics::Side::left : hand_dynamics::Side::right;
-      const hand_dynamics::JointVector rest = hand_dynamics::neutral_pose(side);
-      hand_dynamics::JointVector& q = h == 0 ? state_.left : state_.right;
-      for (int k = 0; k < hand_dynamics::kDof; ++k)
-        p.input(std::string(h == 0 ? "left" : "right") + ".q[" + std::to_string(k + 1) + "]", q[k],
-                rest[k], k < 3 ? "m" : "rad", "hand coordinate (ICD.md q[1..21])");
+      const auto side = h == 0 ? world::Side::left : world::Side::right;
+      const world::JointVector rest = world::neutral_pose(side);
+      world::JointVector& q = h == 0 ? state_.left : state_.right;
+      for (int k = 0; k < world::kDof; ++k)
+        wi::declare_hand_input(p, side, wi::HandBlock::q, k, q[k], rest[k]);
     }
-    hand_dynamics::PanelReadings& r = state_.panel;
-    p.input("pwr_switch", r.pwr_switch, 0.0, "", "PWR toggle in [0,1]");
-    p.input("mode_switch", r.mode_switch, 0.0, "", "MODE toggle in [0,1]");
-    p.input("joy.x", r.joy_x, 0.0, "", "joystick X in [-1,1]");
-    p.input("joy.y", r.joy_y, 0.0, "", "joystick Y in [-1,1]");
-    p.input("joy.z", r.joy_z, 0.0, "", "joystick Z in [-1,1]");
-    p.input("joy.rot", r.joy_rot, 0.0, "", "joystick twist in [-1,1]");
-    p.input("aah_button", r.aah_button, 0.0, "", "attitude-hold button in [0,1]");
-    p.input("rtrn_button", r.rtrn_button, 0.0, "", "RTRN button in [0,1]");
+    wi::declare_panel_readings(p, sdk::Causality::input, world::reading_refs(state_.panel));
     for (int i = 0; i < 3; ++i)
       p.input(std::string("force.") + kXyz[i], state_.force[i], 0.0, "N",
               "thrust command in LCS (plumes)");

@@ -10,21 +10,19 @@
 namespace lifeline::stereo_render {
 namespace {
 
-namespace hd = hand_dynamics;
-
 const Vec3f kGloveWhite(0.82f, 0.82f, 0.80f);
 const Vec3f kFingertipGrey(0.45f, 0.46f, 0.48f);  // the rubber-dipped tip caps
 const Vec3f kCuffGrey(0.6f, 0.6f, 0.6f);          // the wrist disconnect, like the suit's joints
 
 constexpr int bone_of(int body) {
-  return body - hd::kPalm;  // bone_body's inverse: the palm and the phalanges are contiguous
+  return body - world::kPalm;  // bone_body's inverse: the palm and the phalanges are contiguous
 }
-static_assert(bone_body(kBones - 1) == hd::kDof - 1 && bone_of(bone_body(7)) == 7);
+static_assert(bone_body(kBones - 1) == world::kDof - 1 && bone_of(bone_body(7)) == 7);
 
-Eigen::Affine3f body_pose(const hd::HandData& data, int body) {
+Eigen::Affine3f body_pose(const world::HandKinematics& data, int body) {
   Eigen::Affine3f pose = Eigen::Affine3f::Identity();
-  pose.linear() = hd::body_rotation(data, body).cast<float>();
-  pose.translation() = hd::body_origin(data, body).cast<float>();
+  pose.linear() = world::body_rotation(data, body).cast<float>();
+  pose.translation() = world::body_origin(data, body).cast<float>();
   return pose;
 }
 
@@ -98,16 +96,17 @@ Mesh ringed_capsule(float radius, float length, const std::vector<float>& cuts, 
 // joint) a vertex blends from the parent to its own body over s in [-h0, h0] and from its own to
 // the child's over [L - h1, L + h1], h the radius of the phalanx beyond each joint: both
 // capsules at a joint then weigh a point there alike (their axes are collinear at q = 0).
-void append_phalanx(SkinnedMesh& out, const hd::HandModel& model, const hd::HandData& bind,
-                    const hd::FingerParameters& finger, int f, int p, int around) {
-  const hd::PhalanxParameters& ph = finger.phalanges[p];
-  const int body = hd::finger_body(f, p);
-  const bool distal = p + 1 == hd::kPhalangesPerFinger;
+void append_phalanx(SkinnedMesh& out, const world::HandModel& model,
+                    const world::HandKinematics& bind, const world::FingerParameters& finger, int f,
+                    int p, int around) {
+  const world::PhalanxParameters& ph = finger.phalanges[p];
+  const int body = world::finger_body(f, p);
+  const bool distal = p + 1 == world::kPhalangesPerFinger;
   const auto length = static_cast<float>(ph.length), radius = static_cast<float>(ph.radius);
   const float h0 = radius;
   const float h1 = distal ? 0.0f : static_cast<float>(finger.phalanges[p + 1].radius);
   const int bones[3] = {bone_of(body), bone_of(model.parent(body)),
-                        distal ? 0 : bone_of(hd::finger_body(f, p + 1))};
+                        distal ? 0 : bone_of(world::finger_body(f, p + 1))};
 
   // Rings where the blends start, end and turn, so that a bent joint deforms there and the
   // part between stays rigid.
@@ -154,20 +153,20 @@ void append_phalanx(SkinnedMesh& out, const hd::HandModel& model, const hd::Hand
 
 }  // namespace
 
-SkinnedMesh build_glove(const hd::HandModel& model, const hd::HandParameters& params,
+SkinnedMesh build_glove(const world::HandModel& model, const world::HandParameters& params,
                         int segments) {
   const int n = std::max(8, segments + segments % 2);  // even: see z_to_x
-  hd::HandData bind;                                   // q = 0
-  hd::forward_kinematics(model, bind);
-  const Eigen::Affine3f palm = body_pose(bind, hd::kPalm);
+  world::HandKinematics bind;                          // q = 0
+  world::forward_kinematics(model, bind);
+  const Eigen::Affine3f palm = body_pose(bind, world::kPalm);
 
   SkinnedMesh out;
-  // The palm: a box of the table's sizes about its centre of mass (hand_parameters.h: also the
-  // box's centre), edges rounded like a pressurised glove's.
+  // The palm: a box of the table's sizes about its centre of mass (world/hand.h: also the box's
+  // centre), edges rounded like a pressurised glove's.
   const Vec3f half =
       0.5f * Vec3f(static_cast<float>(params.palm_length), static_cast<float>(params.palm_width),
                    static_cast<float>(params.palm_thickness));
-  const Vec3f center = model.body(hd::kPalm).com.cast<float>();
+  const Vec3f center = model.body(world::kPalm).com.cast<float>();
   append_rigid(out,
                transformed(rounded_box(half, 0.8f * half.minCoeff(), n, kGloveWhite),
                            palm * Eigen::Translation3f(center)),
@@ -186,27 +185,29 @@ SkinnedMesh build_glove(const hd::HandModel& model, const hd::HandParameters& pa
   }
   // A finger is a fifth of the palm across: half the segments keep its silhouette as smooth.
   const int around = std::max(8, 2 * (n / 4));
-  for (int f = 0; f < hd::kFingerCount; ++f)
-    for (int p = 0; p < hd::kPhalangesPerFinger; ++p)
+  for (int f = 0; f < world::kFingerCount; ++f)
+    for (int p = 0; p < world::kPhalangesPerFinger; ++p)
       append_phalanx(out, model, bind, params.fingers[f], f, p, around);
   return out;
 }
 
-Glove make_glove(hd::Side side, int segments) {
-  const hd::HandModel model = hd::make_hand(side);
+Glove make_glove(world::Side side, int segments) {
+  const world::HandModel model = world::make_hand(side);
   Glove g;
   g.bind.q.setZero();
-  hd::forward_kinematics(model, g.bind);
-  g.mesh = build_glove(model, hd::eva_glove_hand(), segments);
+  world::forward_kinematics(model, g.bind);
+  g.mesh = build_glove(model, world::eva_glove_hand(), segments);
   return g;
 }
 
-void bone_matrices(const hd::HandModel& /*model: the bones are its bodies, fixed by bone_body*/,
-                   const hd::HandData& posed, const hd::HandData& bind, BoneMatrices& out) {
+void bone_matrices(const world::HandModel& /*model: the bones are its bodies, fixed by bone_body*/,
+                   const world::HandKinematics& posed, const world::HandKinematics& bind,
+                   BoneMatrices& out) {
   for (int b = 0; b < kBones; ++b) {
     const int i = bone_body(b);
-    const hd::Mat3 r = hd::body_rotation(posed, i) * hd::body_rotation(bind, i).transpose();
-    const hd::Vec3 t = hd::body_origin(posed, i) - r * hd::body_origin(bind, i);
+    const world::Mat3 r =
+        world::body_rotation(posed, i) * world::body_rotation(bind, i).transpose();
+    const world::Vec3 t = world::body_origin(posed, i) - r * world::body_origin(bind, i);
     Mat4f& m = out[static_cast<std::size_t>(b)];
     m.setIdentity();
     m.topLeftCorner<3, 3>() = r.cast<float>();

@@ -6,16 +6,16 @@
 
 #include "cosmonaut.h"
 #include "earth.h"
-#include "forward_kinematics.h"
 #include "gl.h"
 #include "glove.h"
-#include "hand_parameters.h"
 #include "primitives.h"
 #include "shaders.h"
 #include "station.h"
+#include "world/hand.h"
+#include "world/kinematics.h"
+#include "world/panel.h"
 
 namespace lifeline::stereo_render {
-namespace hd = hand_dynamics;
 
 namespace {
 
@@ -158,8 +158,9 @@ struct StereoRenderer::Gpu {
   };
   std::vector<Marker> markers;
 
-  hd::HandModel hands[2] = {hd::make_hand(hd::Side::left), hd::make_hand(hd::Side::right)};
-  hd::HandData posed[2], bind[2];
+  world::HandModel hands[2] = {world::make_hand(world::Side::left),
+                               world::make_hand(world::Side::right)};
+  world::HandKinematics posed[2], bind[2];
   BoneMatrices bones[2];
   Vec3d eye_point, chest;      // LCS
   Mat4d far_shadow_unit;       // WCS -> far shadow map (static: the station does not move)
@@ -283,7 +284,7 @@ StereoRenderer::StereoRenderer(const RenderSettings& settings) : settings_(setti
   std::vector<SkinnedVertex> skinned;
   std::vector<std::uint32_t> skinned_indices;
   for (int h = 0; h < 2; ++h) {
-    const Glove glove = make_glove(h == 0 ? hd::Side::left : hd::Side::right, round);
+    const Glove glove = make_glove(h == 0 ? world::Side::left : world::Side::right, round);
     g.glove[h] = stage(skinned, skinned_indices, glove.mesh);
     g.bind[h] = glove.bind;
   }
@@ -409,15 +410,15 @@ const std::vector<std::uint8_t>& StereoRenderer::render(const ViewState& s) {
   const Vec3f zenith_f(1, 0, 0);
 
   // Poses of the moving parts.
-  const hd::JointVector* hand_q[2] = {&s.left, &s.right};
+  const world::JointVector* hand_q[2] = {&s.left, &s.right};
   if (settings_.hands)
     for (int h = 0; h < 2; ++h) {
       g.posed[h].q = *hand_q[h];
-      hd::forward_kinematics(g.hands[h], g.posed[h]);
+      world::forward_kinematics(g.hands[h], g.posed[h]);
       bone_matrices(g.hands[h], g.posed[h], g.bind[h], g.bones[h]);
     }
-  const hd::PanelParameters& panel = hd::safer_hand_controller();
-  const hd::PanelPose pose = hd::panel_pose(panel, hd::panel_coordinates(panel, s.panel));
+  const world::PanelParameters& panel = world::safer_hand_controller();
+  const world::PanelPose pose = world::panel_pose(panel, world::panel_coordinates(panel, s.panel));
 
   // Draws everything that casts or receives light, with program p (lit or depth).
   auto scene = [&](const Program& p, const Program& skinned, const Vec3d& eye,
@@ -435,7 +436,7 @@ const std::vector<std::uint8_t>& StereoRenderer::render(const ViewState& s) {
     }
     glUseProgram(p.id);
     glBindVertexArray(g.static_vao);
-    auto capsule_shape = [&](const hand_dynamics::Capsule& c, const Vec3f& color) {
+    auto capsule_shape = [&](const world::Capsule& c, const Vec3f& color) {
       if (p.tint >= 0) glProgramUniform4f(p.id, p.tint, color.x(), color.y(), color.z(), 1);
       const Eigen::Affine3d a = along(c.a.cast<float>(), c.b.cast<float>()).cast<double>();
       Mat4d m = a.matrix();
@@ -459,7 +460,7 @@ const std::vector<std::uint8_t>& StereoRenderer::render(const ViewState& s) {
       if (p.tint >= 0) glProgramUniform4f(p.id, p.tint, 1, 1, 1, 1);
     }
     if (settings_.panel) {
-      auto box_shape = [&](const hand_dynamics::Box& b, const Vec3f& color) {
+      auto box_shape = [&](const world::Box& b, const Vec3f& color) {
         Mat4d m = Mat4d::Identity();
         m.topLeftCorner<3, 3>() = b.rotation * b.half.asDiagonal();
         m.topRightCorner<3, 1>() = b.center;
@@ -467,12 +468,12 @@ const std::vector<std::uint8_t>& StereoRenderer::render(const ViewState& s) {
         if (p.tint >= 0) glProgramUniform4f(p.id, p.tint, color.x(), color.y(), color.z(), 1);
         draw(g.unit_box, triangles_drawn_);
       };
-      box_shape(pose.box[hd::kHousing], Vec3f(0.35, 0.36, 0.38));
-      capsule_shape(pose.capsule[hd::kPwrLever], Vec3f(0.85, 0.15, 0.1));
-      capsule_shape(pose.capsule[hd::kModeLever], Vec3f(0.15, 0.35, 0.85));
-      box_shape(pose.box[hd::kRtrnCap], Vec3f(0.95, 0.8, 0.1));
-      capsule_shape(pose.capsule[hd::kGrip], Vec3f(0.12, 0.12, 0.12));
-      box_shape(pose.box[hd::kAahCap], Vec3f(0.1, 0.8, 0.2));
+      box_shape(pose.box[world::kHousing], Vec3f(0.35, 0.36, 0.38));
+      capsule_shape(pose.capsule[world::kPwrLever], Vec3f(0.85, 0.15, 0.1));
+      capsule_shape(pose.capsule[world::kModeLever], Vec3f(0.15, 0.35, 0.85));
+      box_shape(pose.box[world::kRtrnCap], Vec3f(0.95, 0.8, 0.1));
+      capsule_shape(pose.capsule[world::kGrip], Vec3f(0.12, 0.12, 0.12));
+      box_shape(pose.box[world::kAahCap], Vec3f(0.1, 0.8, 0.2));
       if (p.tint >= 0) glProgramUniform4f(p.id, p.tint, 1, 1, 1, 1);
     }
     if (settings_.cosmonaut) {

@@ -7,18 +7,18 @@
 #include <string>
 
 #include "gl_context.h"
-#include "hand_model.h"
-#include "panel.h"
 #include "stereo_camera.h"
+#include "world/hand_model.h"
+#include "world/panel.h"
 
 namespace lifeline::stereo_render {
 
 struct ViewState {
-  Vec3d r = Vec3d(1.0, 0.0, 0.0);                                        // body position, WCS
-  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();                 // LCS -> WCS
-  hand_dynamics::JointVector left = hand_dynamics::JointVector::Zero();  // q[1..21]
-  hand_dynamics::JointVector right = hand_dynamics::JointVector::Zero();
-  hand_dynamics::PanelReadings panel;
+  Vec3d r = Vec3d(1.0, 0.0, 0.0);                         // body position, WCS
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();  // LCS -> WCS
+  world::JointVector left = world::JointVector::Zero();   // q[1..21]
+  world::JointVector right = world::JointVector::Zero();
+  world::PanelReadings panel;
   Vec3d force = Vec3d::Zero();  // thrust command, LCS (plumes)
   Vec3d torque = Vec3d::Zero();
   double yaw = 0.0, pitch = 0.0, roll = 0.0;  // camera, relative to the torso

@@ -13,39 +13,40 @@
 #include <functional>
 #include <string>
 
-#include "forward_kinematics.h"
-#include "hand_parameters.h"
-#include "panel.h"
 #include "scene.h"
 #include "script.h"
+#include "world/hand.h"
+#include "world/kinematics.h"
+#include "world/panel.h"
 
 namespace dv = lifeline::devices;
 namespace hd = lifeline::hand_dynamics;
-using hd::JointVector;
-using hd::Vec3;
+namespace world = lifeline::world;
+using world::JointVector;
+using world::Vec3;
 
 namespace {
 
 constexpr int kIndex = 1;
 
 // The index fingertip by forward kinematics alone, independent of the solver's own bookkeeping.
-Vec3 index_tip(const hd::HandModel& model, const JointVector& q) {
-  hd::HandData d;
+Vec3 index_tip(const world::HandModel& model, const JointVector& q) {
+  world::HandKinematics d;
   d.q = q;
-  hd::forward_kinematics(model, d);
-  const int distal = hd::finger_body(kIndex, 2);
-  return hd::body_point(d, distal, Vec3(hd::eva_glove_hand().fingers[1].phalanges[2].length, 0, 0));
+  world::forward_kinematics(model, d);
+  const int distal = world::finger_body(kIndex, 2);
+  return world::body_point(d, distal, Vec3(world::eva_glove_hand().fingers[1].phalanges[2].length, 0, 0));
 }
 
-Vec3 index_direction(const hd::HandModel& model, const JointVector& q) {
-  hd::HandData d;
+Vec3 index_direction(const world::HandModel& model, const JointVector& q) {
+  world::HandKinematics d;
   d.q = q;
-  hd::forward_kinematics(model, d);
-  return hd::body_rotation(d, hd::finger_body(kIndex, 2)).col(0);
+  world::forward_kinematics(model, d);
+  return world::body_rotation(d, world::finger_body(kIndex, 2)).col(0);
 }
 
-void expect_within_limits(const hd::HandModel& model, const JointVector& q) {
-  for (int i = 0; i < hd::kDof; ++i) {
+void expect_within_limits(const world::HandModel& model, const JointVector& q) {
+  for (int i = 0; i < world::kDof; ++i) {
     EXPECT_GE(q[i], model.body(i).lower_limit) << model.body(i).name;
     EXPECT_LE(q[i], model.body(i).upper_limit) << model.body(i).name;
   }
@@ -54,11 +55,11 @@ void expect_within_limits(const hd::HandModel& model, const JointVector& q) {
 // ---- Inverse kinematics ------------------------------------------------------------------
 
 TEST(GestureIk, PutsTheFingertipOnTargetPointingAlongTheApproach) {
-  const hd::HandModel model = hd::make_hand(hd::Side::right);
+  const world::HandModel model = world::make_hand(world::Side::right);
   JointVector posture = JointVector::Zero();
   posture[5] = -1.5708;
-  for (int i = hd::kBaseDof; i < hd::kDof; ++i) posture[i] = 0.3;
-  const JointVector start = hd::neutral_pose(hd::Side::right);
+  for (int i = world::kBaseDof; i < world::kDof; ++i) posture[i] = 0.3;
+  const JointVector start = world::neutral_pose(world::Side::right);
   struct Case {
     Vec3 tip, direction;
   };
@@ -80,17 +81,17 @@ TEST(GestureIk, PutsTheFingertipOnTargetPointingAlongTheApproach) {
 
 // A posture outside the finger joints' limits is clamped, and the goals are still met.
 TEST(GestureIk, KeepsTheFingersWithinTheirLimits) {
-  const hd::HandModel model = hd::make_hand(hd::Side::left);
+  const world::HandModel model = world::make_hand(world::Side::left);
   JointVector posture = JointVector::Zero();
-  for (int i = hd::kBaseDof; i < hd::kDof; ++i) posture[i] = i % 2 == 0 ? 3.0 : -3.0;
+  for (int i = world::kBaseDof; i < world::kDof; ++i) posture[i] = i % 2 == 0 ? 3.0 : -3.0;
   const Vec3 tip(0.28, -0.1, 0.12);
   const auto goals = dv::fingertip_goals(kIndex, tip, Vec3::UnitZ());
-  const dv::IkResult r = dv::solve_ik(model, goals, posture, hd::neutral_pose(hd::Side::left));
+  const dv::IkResult r = dv::solve_ik(model, goals, posture, world::neutral_pose(world::Side::left));
   EXPECT_TRUE(r.converged);
   EXPECT_LT((index_tip(model, r.q) - tip).norm(), 1e-3);
   expect_within_limits(model, r.q);
   // Deterministic: the same question, the same answer.
-  const dv::IkResult again = dv::solve_ik(model, goals, posture, hd::neutral_pose(hd::Side::left));
+  const dv::IkResult again = dv::solve_ik(model, goals, posture, world::neutral_pose(world::Side::left));
   EXPECT_EQ(again.q, r.q);
 }
 
@@ -203,23 +204,23 @@ TEST(GestureScript, DurationsAreAsDocumented) {
 // The readings of a run, step by step.
 struct Played {
   std::vector<double> t;
-  std::vector<hd::PanelReadings> readings;
+  std::vector<world::PanelReadings> readings;
   double deepest = 0;
 
   // The extremes of a reading over [from, to).
-  double max(double hd::PanelReadings::*r, double from, double to) const {
+  double max(double world::PanelReadings::*r, double from, double to) const {
     double m = -1e9;
     for (std::size_t i = 0; i < t.size(); ++i)
       if (t[i] >= from && t[i] < to) m = std::max(m, readings[i].*r);
     return m;
   }
-  double min(double hd::PanelReadings::*r, double from, double to) const {
+  double min(double world::PanelReadings::*r, double from, double to) const {
     double m = 1e9;
     for (std::size_t i = 0; i < t.size(); ++i)
       if (t[i] >= from && t[i] < to) m = std::min(m, readings[i].*r);
     return m;
   }
-  const hd::PanelReadings& at(double time) const {
+  const world::PanelReadings& at(double time) const {
     const auto i = static_cast<std::size_t>(std::lround(time / 1e-3)) - 1;
     return readings[std::min(i, readings.size() - 1)];
   }
@@ -235,7 +236,7 @@ Played play(const std::string& text, double seconds, const Observer& observe = n
   const auto targets = [&](double time) {
     const dv::HandTargets h = dv::evaluate_hands(script, time);
     for (int s = 0; s < 2; ++s)
-      for (int k = 0; k < hd::kDof; ++k) {
+      for (int k = 0; k < world::kDof; ++k) {
         data.q_desired[s][k] = h.qd[s][k];
         data.qd_desired[s][k] = h.qd_dot[s][k];
       }
@@ -249,14 +250,14 @@ Played play(const std::string& text, double seconds, const Observer& observe = n
     targets(time);
     hd::step(model, data);
     run.t.push_back(time);
-    run.readings.push_back(hd::panel_readings(model.panel, data.panel_q));
+    run.readings.push_back(world::panel_readings(model.panel, data.panel_q));
     run.deepest = std::max(run.deepest, data.max_penetration);
     if (observe) observe(time, model, data);
   }
   return run;
 }
 
-using R = hd::PanelReadings;
+using R = world::PanelReadings;
 constexpr double R::*kAll[] = {&R::pwr_switch, &R::mode_switch, &R::rtrn_button, &R::aah_button,
                                &R::joy_x,      &R::joy_y,       &R::joy_z,       &R::joy_rot};
 constexpr const char* kNames[] = {"pwr",   "mode",  "rtrn",  "aah",
@@ -376,8 +377,8 @@ TEST_P(GraspAndDeflect, TakesTheAxisOverAndReturns) {
 // the grip with about kGripForce (the normal impulses of the contact rows, per step), and
 // with nearly the same force, which is why closing the hand leaves the grip where it is.
 TEST(GraspAndHold, SqueezesWithEqualForcesOfTheSetSize) {
-  const int thumb = 2 + hd::kPhalangesPerFinger * 0 + 2;   // the distal capsules (scene.h)
-  const int little = 2 + hd::kPhalangesPerFinger * 4 + 2;  //   of thumb and little finger
+  const int thumb = 2 + world::kPhalangesPerFinger * 0 + 2;   // the distal capsules (world/hand.h)
+  const int little = 2 + world::kPhalangesPerFinger * 4 + 2;  //   of thumb and little finger
   double force[2] = {0, 0};
   int samples = 0;
   play("0.2 right grasp joystick\n", 2.5,
@@ -385,7 +386,7 @@ TEST(GraspAndHold, SqueezesWithEqualForcesOfTheSetSize) {
          if (time <= 2.0) return;  // the grasp ends at 1.6 s; held still from 2.0 s
          for (int r = 0; r < data.rows; ++r) {
            const hd::RowKey& key = data.row_key[r];
-           if (key.kind != 0 || key.hand != 1 || key.b != hd::kGrip || key.c >= 100) continue;
+           if (key.kind != 0 || key.hand != 1 || key.b != world::kGrip || key.c >= 100) continue;
            if (key.a == thumb) force[0] += data.impulse[r] / model.settings.dt;
            if (key.a == little) force[1] += data.impulse[r] / model.settings.dt;
          }

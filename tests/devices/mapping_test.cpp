@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "allocation_counter.h"
-#include "hand_parameters.h"
+#include "world/hand.h"
 
 #include <cmath>
 #include <numbers>
@@ -15,7 +15,7 @@
 #include <Eigen/Geometry>
 
 namespace dv = lifeline::devices;
-namespace hd = lifeline::hand_dynamics;
+namespace world = lifeline::world;
 
 namespace {
 
@@ -62,10 +62,10 @@ double angle_difference(double a, double b) {
 }
 
 double flex_lower(int j) {
-  return hd::eva_glove_hand().fingers[j / 3].phalanges[j % 3].lower_limit;
+  return world::eva_glove_hand().fingers[j / 3].phalanges[j % 3].lower_limit;
 }
 double flex_upper(int j) {
-  return hd::eva_glove_hand().fingers[j / 3].phalanges[j % 3].upper_limit;
+  return world::eva_glove_hand().fingers[j / 3].phalanges[j % 3].upper_limit;
 }
 
 // ---- Hand poses worked out by hand -----------------------------------------------------------

@@ -1,4 +1,3 @@
-lifeline_add_test(hand_model_test SOURCES hand_model_test.cpp LIBRARIES hand_dynamics_model)
 lifeline_add_test(articulated_body_test SOURCES articulated_body_test.cpp
                   LIBRARIES hand_dynamics_model lifeline_test_allocations)
 lifeline_add_test(constraint_solver_test SOURCES constraint_solver_test.cpp

@@ -1,7 +1,7 @@
-// hand_dynamics: ABA (2) against M^-1 (tau - C qd - g) from CRBA and RNEA; the gimbal lock of
-// the z-x-y base at phi = +-90 deg; energy and the prismatic base's momentum under the paper's
-// semi-implicit Euler (3), (6); PD torques (7); one-sided joint limits through (4), (5); and no
-// allocation on the per-step path.
+// hand_dynamics: the spatial cross products; ABA (2) against M^-1 (tau - C qd - g) from CRBA
+// and RNEA; the gimbal lock of the z-x-y base at phi = +-90 deg; energy and the prismatic
+// base's momentum under the paper's semi-implicit Euler (3), (6); PD torques (7); one-sided
+// joint limits through (4), (5); and no allocation on the per-step path.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -17,9 +17,7 @@
 #include "allocation_counter.h"
 #include "articulated_body.h"
 #include "crba.h"
-#include "forward_kinematics.h"
-#include "hand_model.h"
-#include "hand_parameters.h"
+#include "hand_data.h"
 #include "random_hand.h"
 #include "rnea.h"
 #include "semi_implicit_euler.h"
@@ -29,8 +27,8 @@ using hd::JointMatrix;
 using hd::JointVector;
 using hd::Side;
 using hd::Vec3;
-using hd::testing::random_configuration;
-using hd::testing::random_rates;
+using lifeline::world::testing::random_configuration;
+using lifeline::world::testing::random_rates;
 using lifeline::testing::allocation_count;
 
 namespace {
@@ -60,6 +58,29 @@ double kinetic_energy(const hd::HandModel& model, const hd::HandData& data) {
 
 Vec3 base_momentum(const hd::HandModel& model, const hd::HandData& data) {
   return (hd::mass_matrix(model, data.q) * data.qd).head<3>();
+}
+
+hd::Vec6 random_vec6(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  hd::Vec6 v;
+  for (double& x : v) x = u(rng);
+  return v;
+}
+
+// The motion algebra of the recursions (spatial.h) against plain 6x6 matrices.
+TEST(Spatial, CrossProductsAndRigidBodyInertia) {
+  std::mt19937 rng(2);
+  const hd::Vec6 v = random_vec6(rng);
+  const hd::Vec6 m = random_vec6(rng);
+  hd::Mat6 crm;
+  crm << hd::skew(v.head<3>()), hd::Mat3::Zero(), hd::skew(v.tail<3>()), hd::skew(v.head<3>());
+  EXPECT_LT((hd::cross_motion(v, m) - crm * m).norm(), 1e-15);
+  EXPECT_LT((hd::cross_force(v, m) + crm.transpose() * m).norm(), 1e-15);
+  // A point mass at c: kinetic energy 1/2 m |v + w x c|^2 from the spatial inertia.
+  const Vec3 c(0.1, -0.2, 0.3);
+  const hd::Mat6 inertia = hd::rigid_body_inertia(2.0, c, hd::Mat3::Zero());
+  const Vec3 point_velocity = v.tail<3>() + v.head<3>().cross(c);
+  EXPECT_NEAR(0.5 * v.dot(inertia * v), 0.5 * 2.0 * point_velocity.squaredNorm(), 1e-14);
 }
 
 TEST(ArticulatedBody, MatchesCrbaAndRneaOnRandomStates) {

@@ -23,7 +23,7 @@
 
 namespace hd = lifeline::hand_dynamics;
 using hd::Box, hd::Capsule, hd::ContactPoint, hd::Mat3, hd::Vec3;
-using hd::testing::random_unit;
+using lifeline::world::testing::random_unit;
 using lifeline::testing::allocation_count;
 
 namespace {

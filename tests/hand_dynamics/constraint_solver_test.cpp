@@ -15,9 +15,7 @@
 #include "articulated_body.h"
 #include "crba.h"
 #include "delassus.h"
-#include "forward_kinematics.h"
-#include "hand_model.h"
-#include "hand_parameters.h"
+#include "hand_data.h"
 #include "lemke.h"
 #include "projected_gauss_seidel.h"
 #include "random_hand.h"
@@ -29,8 +27,8 @@ using hd::JointMatrix;
 using hd::JointVector;
 using hd::Side;
 using hd::Vec3;
-using hd::testing::random_configuration;
-using hd::testing::random_unit;
+using lifeline::world::testing::random_configuration;
+using lifeline::world::testing::random_unit;
 
 namespace {
 

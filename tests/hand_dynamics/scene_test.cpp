@@ -10,7 +10,6 @@
 
 #include "allocation_counter.h"
 #include "collision.h"
-#include "forward_kinematics.h"
 #include "scene.h"
 
 namespace hd = lifeline::hand_dynamics;

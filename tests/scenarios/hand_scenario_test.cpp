@@ -9,7 +9,6 @@
 #include <string>
 #include <vector>
 
-#include "forward_kinematics.h"
 #include "scenario.h"
 #include "scene.h"
 #include "scratch_dir.h"

@@ -12,12 +12,12 @@
 #include <vector>
 
 #include "cosmonaut.h"
-#include "forward_kinematics.h"
 #include "glove.h"
-#include "hand_parameters.h"
-#include "panel.h"
+#include "world/hand.h"
+#include "world/kinematics.h"
+#include "world/panel.h"
 
-namespace hd = lifeline::hand_dynamics;
+namespace world = lifeline::world;
 namespace sr = lifeline::stereo_render;
 using Vec3d = Eigen::Vector3d;
 using sr::Vec3f;
@@ -203,7 +203,7 @@ TEST(Suit, EyePointSeesTheChestTheLegsAndTheTowers) {
 
 TEST(Suit, PanelHousingAndWaitingHandsAreClearOfTheSuit) {
   // The housing is given in CCS; in LCS it lies chest_origin() further.
-  const hd::Box& housing = hd::safer_hand_controller().housing;
+  const world::Box& housing = world::safer_hand_controller().housing;
   const Vec3d chest = sr::chest_origin().cast<double>();
   Bounds box;
   for (int corner = 0; corner < 8; ++corner) {
@@ -221,13 +221,13 @@ TEST(Suit, PanelHousingAndWaitingHandsAreClearOfTheSuit) {
   EXPECT_GT(chest.z(), torso.lo.z());
   EXPECT_LT(chest.z(), torso.hi.z());
 
-  // The hands where they wait (hand_parameters.h's neutral pose) touch nothing of the suit.
-  for (hd::Side side : {hd::Side::left, hd::Side::right}) {
-    const hd::HandModel model = hd::make_hand(side);
+  // The hands where they wait (world/hand.h's neutral pose) touch nothing of the suit.
+  for (world::Side side : {world::Side::left, world::Side::right}) {
+    const world::HandModel model = world::make_hand(side);
     const sr::Glove g = sr::make_glove(side, kSegments);
-    hd::HandData posed;
-    posed.q = hd::neutral_pose(side);
-    hd::forward_kinematics(model, posed);
+    world::HandKinematics posed;
+    posed.q = world::neutral_pose(side);
+    world::forward_kinematics(model, posed);
     sr::BoneMatrices m;
     sr::bone_matrices(model, posed, g.bind, m);
     std::vector<Vec3f> skinned;
@@ -365,8 +365,8 @@ TEST(Thrusters, LevelsScaleWithTheCommandAndClipAtOne) {
 // the forearm points at the wrist and ends one forearm radius short of it, and the elbow is
 // on the pole's side (below the shoulder-wrist line, as a relaxed arm hangs).
 TEST(Arms, ReachTheWristWithBonesOfFixedLength) {
-  const Vec3d right_rest = hd::neutral_pose(hd::Side::right).head<3>();
-  const Vec3d grip = hd::safer_hand_controller().joy_pivot + Vec3d(-0.09, 0, -0.0445);
+  const Vec3d right_rest = world::neutral_pose(world::Side::right).head<3>();
+  const Vec3d grip = world::safer_hand_controller().joy_pivot + Vec3d(-0.09, 0, -0.0445);
   for (const Vec3d& wrist : {right_rest, grip, Vec3d(0.30, 0.25, -0.30), Vec3d(0.1, 0.05, 0.2)}) {
     const sr::ArmPose a = sr::arm_pose(true, wrist);
     EXPECT_NEAR((a.elbow - a.shoulder).norm(), sr::kUpperArmLength, 1e-9);
@@ -391,7 +391,7 @@ TEST(Arms, ReachTheWristWithBonesOfFixedLength) {
 
 TEST(Arms, LeftIsTheMirrorImageOfTheRight) {
   const Vec3d mirror(1, -1, 1);
-  const Vec3d right_wrist = hd::neutral_pose(hd::Side::right).head<3>();
+  const Vec3d right_wrist = world::neutral_pose(world::Side::right).head<3>();
   const sr::ArmPose r = sr::arm_pose(true, right_wrist);
   const sr::ArmPose l = sr::arm_pose(false, right_wrist.cwiseProduct(mirror));
   EXPECT_NEAR((l.shoulder - r.shoulder.cwiseProduct(mirror)).norm(), 0.0, 1e-12);

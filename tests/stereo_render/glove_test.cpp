@@ -11,15 +11,13 @@
 #include <vector>
 
 #include "allocation_counter.h"
-#include "forward_kinematics.h"
 #include "glove.h"
-#include "hand_model.h"
-#include "hand_parameters.h"
-#include "scene.h"
+#include "world/hand.h"
+#include "world/kinematics.h"
 
-namespace hd = lifeline::hand_dynamics;
+namespace world = lifeline::world;
 namespace sr = lifeline::stereo_render;
-using hd::Side;
+using world::Side;
 using sr::Vec3f;
 
 namespace {
@@ -53,14 +51,14 @@ int rigid_bone(const sr::SkinnedVertex& v) {
 
 // A configuration anywhere in the workspace: base within 0.3 m and any angles, fingers within
 // their limits.
-hd::JointVector random_pose(const hd::HandModel& model, std::mt19937& rng) {
+world::JointVector random_pose(const world::HandModel& model, std::mt19937& rng) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  hd::JointVector q;
-  for (int i = 0; i < hd::kDof; ++i) {
-    const hd::Body& b = model.body(i);
+  world::JointVector q;
+  for (int i = 0; i < world::kDof; ++i) {
+    const world::Body& b = model.body(i);
     if (i < 3)
       q[i] = 0.3 * (2.0 * u(rng) - 1.0);
-    else if (i < hd::kBaseDof)
+    else if (i < world::kBaseDof)
       q[i] = std::numbers::pi * (2.0 * u(rng) - 1.0);
     else
       q[i] = b.lower_limit + u(rng) * (b.upper_limit - b.lower_limit);
@@ -68,19 +66,19 @@ hd::JointVector random_pose(const hd::HandModel& model, std::mt19937& rng) {
   return q;
 }
 
-hd::HandData posed_at(const hd::HandModel& model, const hd::JointVector& q) {
-  hd::HandData d;
+world::HandKinematics posed_at(const world::HandModel& model, const world::JointVector& q) {
+  world::HandKinematics d;
   d.q = q;
-  hd::forward_kinematics(model, d);
+  world::forward_kinematics(model, d);
   return d;
 }
 
 TEST(Glove, BonesMapToTheHandsBodies) {
   EXPECT_EQ(sr::kBones, 16);
-  EXPECT_EQ(sr::bone_body(0), hd::kPalm);
-  for (int f = 0; f < hd::kFingerCount; ++f)
-    for (int p = 0; p < hd::kPhalangesPerFinger; ++p)
-      EXPECT_EQ(sr::bone_body(1 + 3 * f + p), hd::finger_body(f, p));
+  EXPECT_EQ(sr::bone_body(0), world::kPalm);
+  for (int f = 0; f < world::kFingerCount; ++f)
+    for (int p = 0; p < world::kPhalangesPerFinger; ++p)
+      EXPECT_EQ(sr::bone_body(1 + 3 * f + p), world::finger_body(f, p));
 }
 
 TEST(Glove, WeightsAreNonNegativeAndSumToOne) {
@@ -110,9 +108,9 @@ TEST(Glove, BlendingIsSmoothAcrossEachJoint) {
   // Along the index finger's middle phalanx at q = 0 (its axis is the body's x), the weight of
   // the middle bone rises from the proximal joint and falls toward the distal one without steps.
   const sr::Glove g = sr::make_glove(Side::right, 48);
-  const int body = hd::finger_body(1, 1), bone = 1 + 3 * 1 + 1;
-  const hd::Mat3 r = hd::body_rotation(g.bind, body);
-  const hd::Vec3 o = hd::body_origin(g.bind, body);
+  const int body = world::finger_body(1, 1), bone = 1 + 3 * 1 + 1;
+  const world::Mat3 r = world::body_rotation(g.bind, body);
+  const world::Vec3 o = world::body_origin(g.bind, body);
   std::vector<std::pair<double, float>> samples;  // (s along the axis, own weight)
   for (const sr::SkinnedVertex& v : g.mesh.vertices) {
     bool mine = false;
@@ -122,13 +120,13 @@ TEST(Glove, BlendingIsSmoothAcrossEachJoint) {
       mine |= v.weights[k] > 0 && v.bones[k] == bone;
     }
     if (!mine) continue;
-    const hd::Vec3 local = r.transpose() * (position(v).cast<double>() - o);
+    const world::Vec3 local = r.transpose() * (position(v).cast<double>() - o);
     samples.push_back({local.x(), own});
   }
   std::sort(samples.begin(), samples.end());
   ASSERT_GT(samples.size(), 10u);
   // The blends' widths are the radii beyond each joint: the middle's and the distal's.
-  const auto& index = hd::eva_glove_hand().fingers[1].phalanges;
+  const auto& index = world::eva_glove_hand().fingers[1].phalanges;
   const double radius = std::min(index[1].radius, index[2].radius);
   for (std::size_t i = 1; i < samples.size(); ++i) {
     const double ds = samples[i].first - samples[i - 1].first;
@@ -139,9 +137,9 @@ TEST(Glove, BlendingIsSmoothAcrossEachJoint) {
 
 TEST(Glove, BoneMatricesAreTheIdentityAtTheBindPose) {
   for (Side side : {Side::left, Side::right}) {
-    const hd::HandModel model = hd::make_hand(side);
+    const world::HandModel model = world::make_hand(side);
     const sr::Glove g = sr::make_glove(side, kSegments);
-    const hd::HandData posed = posed_at(model, hd::JointVector::Zero());
+    const world::HandKinematics posed = posed_at(model, world::JointVector::Zero());
     sr::BoneMatrices m;
     sr::bone_matrices(model, posed, g.bind, m);
     for (const sr::Mat4f& b : m) EXPECT_LT((b - sr::Mat4f::Identity()).norm(), 1e-6f);
@@ -154,10 +152,10 @@ TEST(Glove, BoneMatricesAreTheIdentityAtTheBindPose) {
 }
 
 TEST(Glove, BoneMatricesAllocateNothing) {
-  const hd::HandModel model = hd::make_hand(Side::right);
+  const world::HandModel model = world::make_hand(Side::right);
   const sr::Glove g = sr::make_glove(Side::right, kSegments);
   std::mt19937 rng(3);
-  const hd::HandData posed = posed_at(model, random_pose(model, rng));
+  const world::HandKinematics posed = posed_at(model, random_pose(model, rng));
   sr::BoneMatrices m;
   const long before = lifeline::testing::allocation_count();
   for (int i = 0; i < 10; ++i) sr::bone_matrices(model, posed, g.bind, m);
@@ -165,8 +163,8 @@ TEST(Glove, BoneMatricesAllocateNothing) {
 }
 
 // The glove's vertices at a pose, skinned on the CPU as the vertex shader does.
-std::vector<Vec3f> skinned_at(const hd::HandModel& model, const sr::Glove& g,
-                              const hd::HandData& posed) {
+std::vector<Vec3f> skinned_at(const world::HandModel& model, const sr::Glove& g,
+                              const world::HandKinematics& posed) {
   sr::BoneMatrices m;
   sr::bone_matrices(model, posed, g.bind, m);
   std::vector<Vec3f> skinned;
@@ -177,10 +175,10 @@ std::vector<Vec3f> skinned_at(const hd::HandModel& model, const sr::Glove& g,
 TEST(Glove, RigidVerticesFollowTheirBodysKinematics) {
   std::mt19937 rng(20240611);
   for (Side side : {Side::left, Side::right}) {
-    const hd::HandModel model = hd::make_hand(side);
+    const world::HandModel model = world::make_hand(side);
     const sr::Glove g = sr::make_glove(side, kSegments);
     for (int trial = 0; trial < 5; ++trial) {
-      const hd::HandData posed = posed_at(model, random_pose(model, rng));
+      const world::HandKinematics posed = posed_at(model, random_pose(model, rng));
       const std::vector<Vec3f> skinned = skinned_at(model, g, posed);
       std::array<int, sr::kBones> rigid_count{};
       for (std::size_t i = 0; i < skinned.size(); ++i) {
@@ -189,10 +187,10 @@ TEST(Glove, RigidVerticesFollowTheirBodysKinematics) {
         ++rigid_count[bone];
         const int body = sr::bone_body(bone);
         // Where the body's own frame carries the bind-pose point.
-        const hd::Vec3 local =
-            hd::body_rotation(g.bind, body).transpose() *
-            (position(g.mesh.vertices[i]).cast<double>() - hd::body_origin(g.bind, body));
-        const hd::Vec3 expected = hd::body_point(posed, body, local);
+        const world::Vec3 local =
+            world::body_rotation(g.bind, body).transpose() *
+            (position(g.mesh.vertices[i]).cast<double>() - world::body_origin(g.bind, body));
+        const world::Vec3 expected = world::body_point(posed, body, local);
         ASSERT_LT((skinned[i].cast<double>() - expected).norm(), 1e-5)
             << "vertex " << i << " of bone " << bone;
       }
@@ -203,20 +201,20 @@ TEST(Glove, RigidVerticesFollowTheirBodysKinematics) {
 }
 
 TEST(Glove, IndexFingertipIsWhereTheKinematicsPutsIt) {
-  const hd::HandParameters& p = hd::eva_glove_hand();
-  const hd::PhalanxParameters& distal = p.fingers[1].phalanges[2];
-  const int body = hd::finger_body(1, 2), bone = 1 + 3 * 1 + 2;
+  const world::HandParameters& p = world::eva_glove_hand();
+  const world::PhalanxParameters& distal = p.fingers[1].phalanges[2];
+  const int body = world::finger_body(1, 2), bone = 1 + 3 * 1 + 2;
   std::mt19937 rng(7);
   for (Side side : {Side::left, Side::right}) {
-    const hd::HandModel model = hd::make_hand(side);
+    const world::HandModel model = world::make_hand(side);
     const sr::Glove g = sr::make_glove(side, kSegments);
     for (int trial = 0; trial < 5; ++trial) {
-      const hd::HandData posed = posed_at(model, random_pose(model, rng));
+      const world::HandKinematics posed = posed_at(model, random_pose(model, rng));
       const std::vector<Vec3f> skinned = skinned_at(model, g, posed);
       // The skinned fingertip: the index finger's vertex farthest from its distal joint.
-      const hd::Vec3 joint = hd::body_origin(posed, body);
+      const world::Vec3 joint = world::body_origin(posed, body);
       double farthest = -1.0;
-      hd::Vec3 tip_vertex = hd::Vec3::Zero();
+      world::Vec3 tip_vertex = world::Vec3::Zero();
       for (std::size_t i = 0; i < skinned.size(); ++i) {
         const sr::SkinnedVertex& v = g.mesh.vertices[i];
         bool on_index = false;
@@ -228,7 +226,7 @@ TEST(Glove, IndexFingertipIsWhereTheKinematicsPutsIt) {
           tip_vertex = skinned[i].cast<double>();
         }
       }
-      const hd::Vec3 tip = hd::body_point(posed, body, hd::Vec3(distal.length, 0, 0));
+      const world::Vec3 tip = world::body_point(posed, body, world::Vec3(distal.length, 0, 0));
       EXPECT_LE((tip_vertex - tip).norm(), distal.radius + 1e-5);
       EXPECT_NEAR(farthest, distal.length + distal.radius, 1e-5);
     }
@@ -237,11 +235,11 @@ TEST(Glove, IndexFingertipIsWhereTheKinematicsPutsIt) {
 
 TEST(Glove, FingertipsAreDarker) {
   const sr::Glove g = sr::make_glove(Side::right, kSegments);
-  const hd::HandParameters& p = hd::eva_glove_hand();
-  for (int f = 0; f < hd::kFingerCount; ++f) {
-    const int body = hd::finger_body(f, 2), bone = 1 + 3 * f + 2;
-    const hd::Vec3 tip =
-        hd::body_point(g.bind, body, hd::Vec3(p.fingers[f].phalanges[2].length, 0, 0));
+  const world::HandParameters& p = world::eva_glove_hand();
+  for (int f = 0; f < world::kFingerCount; ++f) {
+    const int body = world::finger_body(f, 2), bone = 1 + 3 * f + 2;
+    const world::Vec3 tip =
+        world::body_point(g.bind, body, world::Vec3(p.fingers[f].phalanges[2].length, 0, 0));
     float darkest_near_tip = 1.0f;
     for (const sr::SkinnedVertex& v : g.mesh.vertices)
       if (rigid_bone(v) == bone &&
@@ -256,19 +254,19 @@ TEST(Glove, FingertipsAreDarker) {
 }
 
 TEST(Glove, CoversEveryCollisionCapsuleAtTheBindPose) {
-  const hd::HandParameters& p = hd::eva_glove_hand();
+  const world::HandParameters& p = world::eva_glove_hand();
   constexpr int segments = 32;
   for (Side side : {Side::left, Side::right}) {
     const sr::Glove g = sr::make_glove(side, segments);
     const Bounds mesh = bounds(g.mesh);
-    for (const hd::HandCapsule& c : hd::hand_capsules(p)) {
-      const hd::Vec3 a = hd::body_point(g.bind, c.body, c.a);
-      const hd::Vec3 b = hd::body_point(g.bind, c.body, c.b);
+    for (const world::HandCapsule& c : world::hand_capsules(p)) {
+      const world::Vec3 a = world::body_point(g.bind, c.body, c.a);
+      const world::Vec3 b = world::body_point(g.bind, c.body, c.b);
       // A polyhedron inscribed in a capsule falls short of it by at most r (1 - cos(step)),
       // step the angle between rings: the phalanges take segments / 2 around (glove.h).
       const double step = 2.0 * std::numbers::pi / (segments / 2);
       const double slack = c.radius * (1.0 - std::cos(step)) + 1e-6;
-      const hd::Vec3 lo = a.cwiseMin(b).array() - c.radius, hi = a.cwiseMax(b).array() + c.radius;
+      const world::Vec3 lo = a.cwiseMin(b).array() - c.radius, hi = a.cwiseMax(b).array() + c.radius;
       for (int k = 0; k < 3; ++k) {
         EXPECT_LE(mesh.lo[k], lo[k] + slack) << "body " << c.body << " axis " << k;
         EXPECT_GE(mesh.hi[k], hi[k] - slack) << "body " << c.body << " axis " << k;
@@ -291,7 +289,7 @@ TEST(Glove, LeftIsTheMirrorImageOfTheRight) {
   EXPECT_NEAR(l.hi.z(), r.hi.z(), 1e-5f);
   // The thumb is on the -y side of the right hand and on the +y side of the left.
   const auto thumb_y = [](const sr::Glove& g) {
-    return hd::body_point(g.bind, hd::finger_body(0, 2), hd::Vec3::Zero()).y();
+    return world::body_point(g.bind, world::finger_body(0, 2), world::Vec3::Zero()).y();
   };
   EXPECT_LT(thumb_y(right), 0.0);
   EXPECT_GT(thumb_y(left), 0.0);
@@ -325,10 +323,10 @@ TEST(Glove, FacesAreWoundOutwardOnBothHands) {
                              .cast<double>()
                              .cross(position(v[g.mesh.indices[t + 2]]).cast<double>())) /
                 6.0;
-    const hd::HandParameters& p = hd::eva_glove_hand();
+    const world::HandParameters& p = world::eva_glove_hand();
     double solids = p.palm_length * p.palm_width * p.palm_thickness;
-    for (const hd::FingerParameters& f : p.fingers)
-      for (const hd::PhalanxParameters& ph : f.phalanges)
+    for (const world::FingerParameters& f : p.fingers)
+      for (const world::PhalanxParameters& ph : f.phalanges)
         solids += std::numbers::pi * ph.radius * ph.radius * (ph.length + 4.0 / 3.0 * ph.radius);
     EXPECT_GT(volume, 0.5 * solids) << (side == Side::left ? "left" : "right");
     EXPECT_LT(volume, 1.5 * solids) << (side == Side::left ? "left" : "right");

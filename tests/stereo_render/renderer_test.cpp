@@ -9,8 +9,9 @@
 
 #include "cosmonaut.h"
 #include "earth.h"
-#include "hand_parameters.h"
 #include "renderer.h"
+#include "world/hand.h"
+#include "world/panel.h"
 
 namespace lifeline::stereo_render {
 namespace {
@@ -191,12 +192,11 @@ TEST(StereoRenderer, FlippingPwrChangesThePanelAndNothingElse) {
   s.station = s.earth = s.cosmonaut = s.hands = s.panel = true;
   s.sun = Vec3d(0, 0, -1);  // overhead in LCS: the lever's shadow falls on the housing below it
   StereoRenderer renderer(s);
-  namespace hd = hand_dynamics;
-  const hd::PanelParameters& panel = hd::safer_hand_controller();
+  const world::PanelParameters& panel = world::safer_hand_controller();
   const Vec3d chest = chest_origin().cast<double>();
   ViewState view;
-  view.left = hd::neutral_pose(hd::Side::left);
-  view.right = hd::neutral_pose(hd::Side::right);
+  view.left = world::neutral_pose(world::Side::left);
+  view.right = world::neutral_pose(world::Side::right);
   look_at(view, chest + panel.housing.center);
   const std::vector<std::uint8_t> off = renderer.render(view);
   view.panel.pwr_switch = 1.0;
@@ -210,10 +210,10 @@ TEST(StereoRenderer, FlippingPwrChangesThePanelAndNothingElse) {
                                                      (i & 2 ? 1 : -1) * panel.housing.half.y(),
                                                      (i & 4 ? 1 : -1) * panel.housing.half.z()));
   for (double reading : {0.0, 1.0}) {
-    hd::PanelReadings r;
+    world::PanelReadings r;
     r.pwr_switch = reading;
-    const hd::Capsule lever =
-        hd::panel_pose(panel, hd::panel_coordinates(panel, r)).capsule[hd::kPwrLever];
+    const world::Capsule lever =
+        world::panel_pose(panel, world::panel_coordinates(panel, r)).capsule[world::kPwrLever];
     for (const Vec3d& end : {lever.a, lever.b})
       for (int i = 0; i < 8; ++i)
         corners.push_back(end +
@@ -280,11 +280,10 @@ TEST(StereoRenderer, HandPoseChangeMovesTheGlove) {
   RenderSettings s = alone();
   s.hands = true;
   StereoRenderer renderer(s);
-  namespace hd = hand_dynamics;
   ViewState view;
-  view.left = hd::neutral_pose(hd::Side::left);
+  view.left = world::neutral_pose(world::Side::left);
   view.left[0] = -1.0;  // the left hand out of sight, behind the chest
-  view.right = hd::neutral_pose(hd::Side::right);
+  view.right = world::neutral_pose(world::Side::right);
   const Vec3d chest = chest_origin().cast<double>();
   const Vec3d wrist = view.right.head<3>();
   look_at(view, chest + wrist + Vec3d(0.08, 0, 0));
@@ -309,17 +308,16 @@ TEST(StereoRenderer, ArmsFollowTheHands) {
   RenderSettings s = alone();
   s.cosmonaut = s.hands = true;
   StereoRenderer renderer(s);
-  namespace hd = hand_dynamics;
   ViewState view;
-  view.left = hd::neutral_pose(hd::Side::left);
-  view.right = hd::neutral_pose(hd::Side::right);
+  view.left = world::neutral_pose(world::Side::left);
+  view.right = world::neutral_pose(world::Side::right);
   view.right.head<3>() = Vec3d(0.30, 0.25, -0.30);
   const Vec3d chest = chest_origin().cast<double>();
   const ArmPose arm = arm_pose(true, view.right.head<3>());
   const Vec3d middle = chest + 0.5 * (arm.elbow + arm.cuff);
   look_at(view, middle);
   const std::vector<std::uint8_t> raised = renderer.render(view);
-  view.right = hd::neutral_pose(hd::Side::right);
+  view.right = world::neutral_pose(world::Side::right);
   const std::vector<std::uint8_t>& waiting = renderer.render(view);
   for (int eye = 0; eye < 2; ++eye) {
     const EyePose e = renderer.eye(view, eye == 0 ? Eye::left : Eye::right);

@@ -1,8 +1,8 @@
-#include "forward_kinematics.h"
+#include "world/kinematics.h"
 
-namespace lifeline::hand_dynamics {
+namespace lifeline::world {
 
-void forward_kinematics(const HandModel& model, HandData& data) {
+void forward_kinematics(const HandModel& model, HandKinematics& data) {
   for (int i = 0; i < kDof; ++i) {
     const Body& b = model.body(i);
     data.parent_to_body[i] = joint_transform(b, data.q[i]) * b.placement;
@@ -11,7 +11,7 @@ void forward_kinematics(const HandModel& model, HandData& data) {
   }
 }
 
-JointVector point_jacobian_row(const HandModel& model, const HandData& data, int body,
+JointVector point_jacobian_row(const HandModel& model, const HandKinematics& data, int body,
                                const Vec3& point, const Vec3& direction) {
   JointVector row = JointVector::Zero();
   for (int j = body; j != kTorso; j = model.parent(j)) {
@@ -23,7 +23,8 @@ JointVector point_jacobian_row(const HandModel& model, const HandData& data, int
   return row;
 }
 
-Vec3 point_velocity(const HandModel& model, const HandData& data, int body, const Vec3& point) {
+Vec3 point_velocity(const HandModel& model, const HandKinematics& data, int body,
+                    const Vec3& point) {
   Vec3 v = Vec3::Zero();
   for (int j = body; j != kTorso; j = model.parent(j)) {
     const Vec3 axis = body_rotation(data, j) * model.body(j).axis;
@@ -34,4 +35,4 @@ Vec3 point_velocity(const HandModel& model, const HandData& data, int body, cons
   return v;
 }
 
-}  // namespace lifeline::hand_dynamics
+}  // namespace lifeline::world

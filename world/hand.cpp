@@ -1,6 +1,6 @@
-#include "hand_parameters.h"
+#include "world/hand.h"
 
-namespace lifeline::hand_dynamics {
+namespace lifeline::world {
 namespace {
 
 // Sources and estimates.
@@ -13,8 +13,7 @@ namespace {
 //   thermal-micrometeoroid layers): an estimate.
 // - Masses: bare tissue as a cylinder of the bare radius at 1100 kg/m^3, plus a glove shell of
 //   1.5 kg/m^2 over the gloved cylinder, plus 2 g for each fingertip cap: estimates. That puts a
-//   distal phalanx near 7-8 g and about 1e-6 kg m^2 about its joint, the order REFERENCE.md 5.3
-//   reports for the same hand, and a hand near 0.78 kg.
+//   distal phalanx near 7-8 g and about 1e-6 kg m^2 about its joint, and a hand near 0.78 kg.
 // - Palm: a bare hand is about 0.6 % of body mass (Dempster 1955, via Winter, Biomechanics and
 //   Motor Control of Human Movement): 0.48 kg at 80 kg, of which about 0.1 kg are fingers; plus
 //   0.2 kg of glove palm, back and restraint that move with the hand (estimate). Box 95 x 95 x
@@ -24,8 +23,8 @@ namespace {
 //   (estimate).
 // - Wrist armature 1e-4 kg m^2, about 5 % of the palm's inertia about the wrist. At the gimbal
 //   lock the motion theta_dot = -+psi_dot moves no mass, so its inertia is 2 armature and its
-//   damping 2 kd: the explicit PD step (7) stays stable while dt kd / armature < 2 (REFERENCE.md
-//   5.3), for wrist gains kd up to about 0.2 N m s/rad at dt = 1 ms.
+//   damping 2 kd: the explicit PD step (7) stays stable while dt kd / armature < 2, for wrist
+//   gains kd up to about 0.2 N m s/rad at dt = 1 ms.
 constexpr double kMcpLower = -0.35, kMcpUpper = 1.40;
 constexpr double kPipLower = 0.0, kPipUpper = 1.57;
 constexpr double kDipLower = 0.0, kDipUpper = 1.22;
@@ -82,6 +81,11 @@ const HandParameters kEvaGloveHand{
 // vector), so a bend keeps its sign.
 const Mat3 kMirror = Vec3(1.0, -1.0, 1.0).asDiagonal();
 
+// The base chain's coordinates: r_h in CCS, then the paper's angles.
+constexpr const char* kBaseNames[kBaseDof] = {"r_h.x", "r_h.y", "r_h.z", "theta", "phi", "psi"};
+constexpr const char* kBaseMeanings[kBaseDof] = {"r_h.x in CCS",  "r_h.y in CCS", "r_h.z in CCS",
+                                                 "theta about z", "phi about x",  "psi about y"};
+
 Body base_joint(const char* name, int parent, JointType joint, const Vec3& axis, double armature) {
   Body b;
   b.name = name;
@@ -117,12 +121,13 @@ HandModel build_hand(const HandParameters& p, Side side) {
   std::array<Body, kDof> bodies;
   // The base chain is the same for both hands: its coordinates are r_h in CCS and the angles
   // of the paper, whichever hand.
-  bodies[0] = base_joint("r_h.x", kTorso, JointType::prismatic, Vec3::UnitX(), 0.0);
-  bodies[1] = base_joint("r_h.y", 0, JointType::prismatic, Vec3::UnitY(), 0.0);
-  bodies[2] = base_joint("r_h.z", 1, JointType::prismatic, Vec3::UnitZ(), 0.0);
-  bodies[3] = base_joint("theta", 2, JointType::revolute, Vec3::UnitZ(), p.wrist_armature);
-  bodies[4] = base_joint("phi", 3, JointType::revolute, Vec3::UnitX(), p.wrist_armature);
-  bodies[kPalm] = base_joint("psi", 4, JointType::revolute, Vec3::UnitY(), p.wrist_armature);
+  bodies[0] = base_joint(kBaseNames[0], kTorso, JointType::prismatic, Vec3::UnitX(), 0.0);
+  bodies[1] = base_joint(kBaseNames[1], 0, JointType::prismatic, Vec3::UnitY(), 0.0);
+  bodies[2] = base_joint(kBaseNames[2], 1, JointType::prismatic, Vec3::UnitZ(), 0.0);
+  bodies[3] = base_joint(kBaseNames[3], 2, JointType::revolute, Vec3::UnitZ(), p.wrist_armature);
+  bodies[4] = base_joint(kBaseNames[4], 3, JointType::revolute, Vec3::UnitX(), p.wrist_armature);
+  bodies[kPalm] =
+      base_joint(kBaseNames[kPalm], 4, JointType::revolute, Vec3::UnitY(), p.wrist_armature);
   bodies[kPalm].mass = p.palm_mass;
   bodies[kPalm].com = point(p.palm_com);
   bodies[kPalm].inertia_about_com =
@@ -171,4 +176,39 @@ JointVector neutral_pose(Side side) {
   return q;
 }
 
-}  // namespace lifeline::hand_dynamics
+std::array<HandCapsule, kHandCapsules> hand_capsules(const HandParameters& p) {
+  std::array<HandCapsule, kHandCapsules> c{};
+  const double r = 0.5 * p.palm_thickness;
+  const double y = 0.25 * p.palm_width;
+  // Two capsules along the palm from the wrist to the knuckles, side by side.
+  c[0] = {kPalm, Vec3(r, -y, 0.0), Vec3(p.palm_length - r, -y, 0.0), r};
+  c[1] = {kPalm, Vec3(r, y, 0.0), Vec3(p.palm_length - r, y, 0.0), r};
+  int k = 2;
+  for (int f = 0; f < kFingerCount; ++f)
+    for (int j = 0; j < kPhalangesPerFinger; ++j) {
+      const PhalanxParameters& ph = p.fingers[f].phalanges[j];
+      c[k++] = {finger_body(f, j), Vec3::Zero(), Vec3(ph.length, 0.0, 0.0), ph.radius};
+    }
+  return c;
+}
+
+JointVector tracking_stiffness() {
+  JointVector kp;
+  for (int i = 0; i < kDof; ++i) {
+    if (i < 3)
+      kp[i] = 3000.0;  // N/m
+    else if (i < kBaseDof)
+      kp[i] = 20.0;  // N m/rad, the wrist
+    else
+      kp[i] = (i - kBaseDof) % kPhalangesPerFinger == 0 ? 3.0 : 1.5;  // knuckle; middle, distal
+  }
+  return kp;
+}
+
+std::string coordinate_meaning(int i) {
+  if (i < kBaseDof) return kBaseMeanings[i];
+  const int f = (i - kBaseDof) / kPhalangesPerFinger, k = (i - kBaseDof) % kPhalangesPerFinger;
+  return std::string(eva_glove_hand().fingers[f].phalanges[k].name) + " bend";
+}
+
+}  // namespace lifeline::world

@@ -1,8 +1,8 @@
-#include "panel.h"
+#include "world/panel.h"
 
 #include <algorithm>
 
-namespace lifeline::hand_dynamics {
+namespace lifeline::world {
 namespace {
 
 // Sources and estimates. SAFER's hand controller module (NASA JSC, SAFER flight test, STS-64)
@@ -34,14 +34,14 @@ const PanelParameters kSaferHandController{
     .aah_rest = Vec3(0.055, 0.0, -(kGripRadius + 0.003 + 0.003)),
     .aah_half = Vec3(0.006, 0.006, 0.003),
     .elements = {{
-        {"pwr_switch", 0.003 * kLever* kLever / 3, 0.05, 0.0, 2e-4, -0.35, 0.35, true},
-        {"mode_switch", 0.003 * kLever* kLever / 3, 0.05, 0.0, 2e-4, -0.35, 0.35, true},
-        {"rtrn_button", 0.005, 300.0, 1.5, 0.5, 0.0, 0.004, false},
-        {"joy.x", 0.06, 500.0, 0.0, 5.0, -0.006, 0.006, false},
-        {"joy.y", 0.06 * kGripLength* kGripLength / 3, 0.4, 0.0, 0.01, -0.3, 0.3, false},
-        {"joy.z", 0.06 * kGripLength* kGripLength / 3, 0.4, 0.0, 0.01, -0.3, 0.3, false},
-        {"joy.rot", 0.06 * kGripRadius* kGripRadius / 2, 0.1, 0.0, 1.2e-3, -0.3, 0.3, false},
-        {"aah_button", 0.002, 200.0, 1.0, 0.3, 0.0, 0.003, false},
+        {Reading::pwr_switch, 0.003 * kLever* kLever / 3, 0.05, 0.0, 2e-4, -0.35, 0.35, true},
+        {Reading::mode_switch, 0.003 * kLever* kLever / 3, 0.05, 0.0, 2e-4, -0.35, 0.35, true},
+        {Reading::rtrn_button, 0.005, 300.0, 1.5, 0.5, 0.0, 0.004, false},
+        {Reading::joy_x, 0.06, 500.0, 0.0, 5.0, -0.006, 0.006, false},
+        {Reading::joy_y, 0.06 * kGripLength* kGripLength / 3, 0.4, 0.0, 0.01, -0.3, 0.3, false},
+        {Reading::joy_z, 0.06 * kGripLength* kGripLength / 3, 0.4, 0.0, 0.01, -0.3, 0.3, false},
+        {Reading::joy_rot, 0.06 * kGripRadius* kGripRadius / 2, 0.1, 0.0, 1.2e-3, -0.3, 0.3, false},
+        {Reading::aah_button, 0.002, 200.0, 1.0, 0.3, 0.0, 0.003, false},
     }},
 };
 
@@ -49,10 +49,6 @@ const Vec3 kLeverHinge(0.0, -1.0, 0.0);  // + angle swings the tip toward +x
 
 Vec3 lever_tip(const Vec3& pivot, double length, double angle) {
   return pivot + rotation_about(kLeverHinge, angle) * Vec3(0.0, 0.0, -length);
-}
-
-bool is_button(int i) {
-  return i == kRtrn || i == kAah;
 }
 
 }  // namespace
@@ -121,28 +117,6 @@ Eigen::Matrix<double, 3, kPanelCoordinates> panel_point_jacobian(const PanelPara
   return j;
 }
 
-PanelVector panel_forces(const PanelParameters& p, const PanelVector& q, const PanelVector& qd) {
-  PanelVector f;
-  for (int i = 0; i < kPanelCoordinates; ++i) {
-    const ElementParameters& e = p.elements[i];
-    double spring;
-    if (e.detent)  // toward a point 20 % past the nearer stop: held there, snaps over centre
-      spring = -e.stiffness * (q[i] - 1.2 * (q[i] >= 0.0 ? e.upper : e.lower));
-    else if (is_button(i))
-      spring = -(e.preload + e.stiffness * q[i]);
-    else
-      spring = -e.stiffness * q[i];
-    f[i] = spring - e.damping * qd[i];
-  }
-  return f;
-}
-
-PanelVector panel_stiffness(const PanelParameters& p, const PanelVector& /*q*/) {
-  PanelVector k;
-  for (int i = 0; i < kPanelCoordinates; ++i) k[i] = p.elements[i].stiffness;
-  return k;
-}
-
 PanelReadings panel_readings(const PanelParameters& p, const PanelVector& q) {
   auto unit = [&](int i) {  // [lower, upper] -> [0, 1]
     const ElementParameters& e = p.elements[i];
@@ -190,4 +164,4 @@ PanelVector panel_rest(const PanelParameters& p) {
   return q;
 }
 
-}  // namespace lifeline::hand_dynamics
+}  // namespace lifeline::world

@@ -1,13 +1,12 @@
-// Random states for the hand_dynamics tests, drawn the same way in every suite.
+// Random states of a hand (world/hand.h) for the tests, drawn the same way in every suite.
 #pragma once
 
 #include <numbers>
 #include <random>
 
-#include "hand_model.h"
-#include "spatial.h"
+#include "world/hand_model.h"
 
-namespace lifeline::hand_dynamics::testing {
+namespace lifeline::world::testing {
 
 // A configuration anywhere in the workspace: base anywhere, fingers within their limits.
 inline JointVector random_configuration(const HandModel& model, std::mt19937& rng) {
@@ -40,4 +39,4 @@ inline Vec3 random_unit(std::mt19937& rng) {
   return Vec3(n(rng), n(rng), n(rng)).normalized();
 }
 
-}  // namespace lifeline::hand_dynamics::testing
+}  // namespace lifeline::world::testing

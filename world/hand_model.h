@@ -1,19 +1,19 @@
-// The kinematic tree of one hand (MuJoCo's mjModel: immutable during a run) and the mutable
-// data the pipeline stages work in (mjData). One body per joint, so body i moves with joint
-// coordinate q[i]; bodies are in topological order (a parent before its children), the order of
-// ICD.md's q[1..21]: the base chain x, y, z (prismatic, r_h in CCS), theta about z, phi about x,
-// psi about y (revolute, the paper's order, section 3), then thumb, index, middle, ring and
-// little finger, three hinged phalanges each from proximal to distal. Bodies 0 to 4 are the
-// massless links of the base chain; body 5 is the palm.
+// The kinematic tree of one hand (MuJoCo's mjModel: immutable during a run). One body per
+// joint, so body i moves with joint coordinate q[i]; bodies are in topological order (a parent
+// before its children), the order of the hand coordinates q[1..21] (docs/interfaces.md): the
+// base chain x, y, z (prismatic, r_h in CCS), theta about z, phi about x, psi about y
+// (revolute, the paper's order, section 3), then thumb, index, middle, ring and little finger,
+// three hinged phalanges each from proximal to distal. Bodies 0 to 4 are the massless links of
+// the base chain; body 5 is the palm.
 #pragma once
 
 #include <array>
 #include <cstdint>
 #include <limits>
 
-#include "spatial.h"
+#include "world/spatial.h"
 
-namespace lifeline::hand_dynamics {
+namespace lifeline::world {
 
 inline constexpr int kBaseDof = 6;  // r_h and (theta, phi, psi)
 inline constexpr int kFingerCount = 5;
@@ -81,29 +81,4 @@ class HandModel {
 // XJ(q): the joint's own motion, from the joint frame to the body frame.
 SpatialTransform joint_transform(const Body& body, double q);
 
-// Everything the pipeline stages write (mjData). All fixed-size: nothing here allocates, so a
-// step that only touches HandData allocates nothing.
-struct HandData {
-  JointVector q = JointVector::Zero();    // m, rad (ICD.md q[1..21])
-  JointVector qd = JointVector::Zero();   // m/s, rad/s
-  JointVector qdd = JointVector::Zero();  // m/s^2, rad/s^2: the last forward_dynamics
-
-  // forward_kinematics
-  std::array<SpatialTransform, kDof> parent_to_body;  // Xup_i = XJ_i Xtree_i
-  std::array<SpatialTransform, kDof> ccs_to_body;     // X0_i = Xup_i X0_parent
-
-  // forward_dynamics (the articulated-body algorithm), all in body coordinates
-  std::array<Vec6, kDof> velocity;                 // v_i
-  std::array<Vec6, kDof> velocity_product;         // c_i = crm(v_i) S_i qd_i
-  std::array<Vec6, kDof> articulated_bias;         // pA_i
-  std::array<Mat6, kDof> articulated_inertia;      // IA_i
-  std::array<Vec6, kDof> inertia_times_axis;       // U_i = IA_i S_i
-  std::array<double, kDof> inverse_joint_inertia;  // 1 / d_i, d_i = S_i^T U_i + armature_i
-  // Added to d_i like the armature: dt kd + dt^2 kp of an implicit PD (scene.h), so that ABA
-  // and the Delassus matrix use M + dt D + dt^2 K. Zero for the plain explicit scheme.
-  JointVector implicit_diagonal = JointVector::Zero();
-  std::array<double, kDof> joint_force_residual;  // u_i = tau_i - S_i^T pA_i
-  std::array<Vec6, kDof> acceleration;            // a_i
-};
-
-}  // namespace lifeline::hand_dynamics
+}  // namespace lifeline::world

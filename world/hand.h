@@ -1,21 +1,23 @@
 // One description of a hand in a pressurised EVA glove: link lengths, capsule radii, masses and
-// joint limits, in one table (eva_glove_hand), and the tree built from it (build_hand). The
-// devices (inverse kinematics) and the renderer read the same table; never copy its numbers.
+// joint limits, in one table (eva_glove_hand), the tree built from it (build_hand) and the
+// capsules it collides with. hand_dynamics simulates it, the devices aim it (inverse
+// kinematics), the renderer draws it; never copy its numbers.
 //
 // Frames. The hand frame HCS has its origin O_h at the wrist centre; at theta = phi = psi = 0
 // its axes are those of CCS (x forward out of the chest, y right, z toward the feet). The
 // right hand then points its fingers along +x with the palm facing +z and the thumb on the -y
 // side. Each phalanx's frame sits at its proximal joint, x along the phalanx; a positive bend
 // angle alpha curls the phalanx toward the palm (axis -y). The left hand is the mirror image
-// in the x-z plane, with the same meaning of every coordinate (ICD.md: r_h in CCS, the same
-// theta, phi, psi; a positive alpha still flexes).
+// in the x-z plane, with the same meaning of every coordinate (docs/interfaces.md: r_h in CCS,
+// the same theta, phi, psi; a positive alpha still flexes).
 #pragma once
 
 #include <array>
+#include <string>
 
-#include "hand_model.h"
+#include "world/hand_model.h"
 
-namespace lifeline::hand_dynamics {
+namespace lifeline::world {
 
 struct PhalanxParameters {
   const char* name;
@@ -64,4 +66,31 @@ HandModel make_hand(Side side);
 // panel; the hand_dynamics inputs and the devices' targets start here.
 JointVector neutral_pose(Side side);
 
-}  // namespace lifeline::hand_dynamics
+// The collision shapes of a hand: capsules fixed in bodies (two across the palm, one per
+// phalanx), from the parameter table. What is drawn is what collides.
+struct HandCapsule {
+  int body;
+  Vec3 a, b;  // in the body's frame
+  double radius;
+};
+inline constexpr int kHandCapsules = 2 + kFingerDof;
+std::array<HandCapsule, kHandCapsules> hand_capsules(const HandParameters& p);
+
+// How stiffly a simulated hand follows its targets q_d: k_p of (7) per coordinate (N/m on r_h,
+// N m/rad on the angles). Strong enough to press the panel: 5 N of press for a target 1.7 mm
+// inside a surface. hand_dynamics drives the hands with it (damped critically for each joint's
+// inertia); the devices plan a grasp's squeeze through it as a force, K^-1 J^T F.
+JointVector tracking_stiffness();
+
+// Hand coordinate i (0-based) in words, for the interface: "r_h.x in CCS", "theta about z",
+// "index_middle bend".
+std::string coordinate_meaning(int i);
+// Its unit, m or rad; and its rate's, m/s or rad/s.
+inline const char* coordinate_unit(int i) {
+  return i < 3 ? "m" : "rad";
+}
+inline const char* rate_unit(int i) {
+  return i < 3 ? "m/s" : "rad/s";
+}
+
+}  // namespace lifeline::world

@@ -1,4 +1,4 @@
-#include "hand_model.h"
+#include "world/hand_model.h"
 
 #include <charconv>
 #include <cmath>
@@ -7,7 +7,7 @@
 
 #include <Eigen/Eigenvalues>
 
-namespace lifeline::hand_dynamics {
+namespace lifeline::world {
 namespace {
 
 // Slack for quantities that are exact in the table but pass through a few roundings (a unit
@@ -92,4 +92,4 @@ SpatialTransform joint_transform(const Body& body, double q) {
   return x;
 }
 
-}  // namespace lifeline::hand_dynamics
+}  // namespace lifeline::world

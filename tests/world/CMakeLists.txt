@@ -1,0 +1,1 @@
+lifeline_add_test(hand_model_test SOURCES hand_model_test.cpp LIBRARIES lifeline_world)
