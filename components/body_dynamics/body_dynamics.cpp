@@ -172,14 +172,12 @@ std::int64_t substep_count(const Parameters& p, double h) {
 }
 
 void step(const Parameters& p, State& s, const Inputs& u, double h) {
-  const std::int64_t n = substep_count(p, h);
-  if (n == 0) return;
-  const double dt = h / static_cast<double>(n);
-  if (p.integrator == Integrator::rk4) {
-    for (std::int64_t i = 0; i < n; ++i) rk4_step(p, s, u, dt);
-  } else {
-    for (std::int64_t i = 0; i < n; ++i) semi_implicit_euler_step(p, s, u, dt);
-  }
+  const sdk::Substeps n = sdk::equal_substeps(h, p.max_step);
+  if (p.integrator == Integrator::rk4)
+    sdk::for_each_substep(n, [&](std::int64_t, double dt) { rk4_step(p, s, u, dt); });
+  else
+    sdk::for_each_substep(n,
+                          [&](std::int64_t, double dt) { semi_implicit_euler_step(p, s, u, dt); });
 }
 
 Derivative derivative(const Parameters& p, const State& s, const Inputs& u) {

@@ -128,19 +128,17 @@ std::int64_t substep_count(const Parameters& p, double h) {
 }
 
 void step(const Parameters& p, State& s, const Inputs& u, double h) {
-  const std::int64_t n = substep_count(p, h);
-  if (n == 0) return;
-  const double dt = h / static_cast<double>(n);
+  const sdk::Substeps n = sdk::equal_substeps(h, p.max_step);
   // The axes do not couple: each ring's motor acts on its own axis, and (M2) neglects the
   // gyroscopic and centripetal torques of the outer rings' motion on the inner ones (of order
   // J omega_1 omega_2: 0.05 N m at 5 rad/s on both, only in fast turns, against the 0.6 N m the
   // motors have, and rejected by the loop like any disturbance).
   for (int i = 0; i < kAxisCount; ++i) {
     AxisState x{s.theta[i], s.rate[i]};
-    for (std::int64_t k = 0; k < n; ++k) {
+    sdk::for_each_substep(n, [&](std::int64_t, double dt) {
       rk4_step(p, u.desired[i], x, dt);
       apply_stop(p.limit[i], x);
-    }
+    });
     s.theta[i] = x.theta;
     s.rate[i] = x.rate;
   }

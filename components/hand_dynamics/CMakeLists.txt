@@ -10,7 +10,8 @@ add_library(hand_dynamics_model STATIC
   lemke.cpp
   semi_implicit_euler.cpp
   collision.cpp)
-target_include_directories(hand_dynamics_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(hand_dynamics_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+                           PRIVATE ${LIFELINE_SDK_DIR})  # substeps.h
 target_link_libraries(hand_dynamics_model PUBLIC lifeline_world Eigen3::Eigen
                       PRIVATE lifeline_warnings)
 

@@ -1,7 +1,5 @@
-// hand_dynamics as an FMU: its variables (docs/interfaces.md) bound to the scene's data. A
-// communication step of h runs h / dt scene steps; within it the targets move on with their rates,
-// q_d + tau qd_d, so a hand keeps up with a glove between two samples.
-#include <cmath>
+// hand_dynamics as an FMU: its variables (docs/interfaces.md) bound to the scene's data; a
+// communication step is the scene's advance (scene.h).
 #include <string>
 
 #include "component.h"
@@ -27,7 +25,7 @@ class HandDynamicsComponent final : public sdk::Component {
       const JointVector rest = neutral_pose(side);
       for (int i = 0; i < kDof; ++i) {
         wi::declare_hand_input(p, side, wi::HandBlock::qd, i, data_.q_desired[h][i], rest[i]);
-        wi::declare_hand_input(p, side, wi::HandBlock::qd_dot, i, target_rate_[h][i], 0.0);
+        wi::declare_hand_input(p, side, wi::HandBlock::qd_dot, i, data_.qd_desired[h][i], 0.0);
         wi::declare_hand_output(p, side, wi::HandBlock::q, i, data_.hands[h].q[i]);
         wi::declare_hand_output(p, side, wi::HandBlock::q_dot, i, data_.hands[h].qd[i]);
       }
@@ -67,20 +65,8 @@ class HandDynamicsComponent final : public sdk::Component {
   }
 
   void step(double, double h) override {
-    const double dt = model_.settings.dt;
-    const long n = std::lround(h / dt);
-    if (n < 1 || std::abs(static_cast<double>(n) * dt - h) > 1e-9 * h)
+    if (!advance(model_, data_, h))
       throw sdk::ModelError("the communication step must be a whole number of dt");
-    const std::array<JointVector, 2> start = data_.q_desired;
-    for (long k = 0; k < n; ++k) {
-      for (int hand = 0; hand < 2; ++hand) {
-        data_.qd_desired[hand] = target_rate_[hand];
-        data_.q_desired[hand] =
-            start[hand] + (static_cast<double>(k + 1) * dt) * target_rate_[hand];
-      }
-      hand_dynamics::step(model_, data_);
-    }
-    data_.q_desired = start;  // the inputs as the master set them
   }
 
   void update_outputs() override { readings_ = panel_readings(model_.panel, data_.panel_q); }
@@ -93,7 +79,6 @@ class HandDynamicsComponent final : public sdk::Component {
  private:
   SceneModel model_;
   SceneData data_;
-  std::array<JointVector, 2> target_rate_{};
   PanelReadings readings_;
   int max_sweeps_ = 200;
 };

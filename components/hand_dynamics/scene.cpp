@@ -7,6 +7,7 @@
 #include "crba.h"
 #include "delassus.h"
 #include "semi_implicit_euler.h"
+#include "substeps.h"
 
 namespace lifeline::hand_dynamics {
 namespace {
@@ -268,6 +269,20 @@ void step(const SceneModel& model, SceneData& data) {
     forward_kinematics(model.hands[h], data.hands[h]);
   }
   data.panel_q += dt * data.panel_qd;
+}
+
+bool advance(const SceneModel& model, SceneData& data, double h) {
+  const sdk::Substeps n = sdk::whole_substeps(h, model.settings.dt);
+  if (n.count == 0) return false;
+  const std::array<JointVector, 2> start = data.q_desired;
+  sdk::for_each_substep(n, [&](std::int64_t k, double dt) {
+    for (int hand = 0; hand < 2; ++hand)
+      data.q_desired[hand] =
+          start[hand] + (static_cast<double>(k + 1) * dt) * data.qd_desired[hand];
+    step(model, data);
+  });
+  data.q_desired = start;
+  return true;
 }
 
 }  // namespace lifeline::hand_dynamics

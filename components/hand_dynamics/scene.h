@@ -78,7 +78,7 @@ struct RowKey {
 
 struct SceneData {
   std::array<HandData, 2> hands;
-  std::array<JointVector, 2> q_desired, qd_desired;  // inputs (devices)
+  std::array<JointVector, 2> q_desired, qd_desired;  // inputs (devices): q_d and its rate
   PanelVector panel_q = PanelVector::Zero(), panel_qd = PanelVector::Zero();
 
   // What the last step did.
@@ -107,6 +107,12 @@ void reset(const SceneModel& model, SceneData& data);
 
 // One step of model.settings.dt. Allocates nothing.
 void step(const SceneModel& model, SceneData& data);
+
+// A communication step of h: h / dt steps (dt must divide h, sdk::whole_substeps), the targets
+// moving on with their rates within it, q_d + tau qd_d, so that a hand keeps up with a glove
+// between two samples. q_desired is left as the caller set it. False, and nothing done, when
+// dt does not divide h. Allocates nothing.
+bool advance(const SceneModel& model, SceneData& data, double h);
 
 // The hands' capsule c of hand h in CCS (after a step or forward_kinematics).
 Capsule hand_capsule(const SceneModel& model, const SceneData& data, int hand, int c);

@@ -185,6 +185,32 @@ TEST_F(Scene, TheJoystickReturnsToNeutralWhenReleased) {
   EXPECT_NEAR(readings().joy_x, 0.0, 0.02);
 }
 
+// A communication step of 10 ms is ten steps of 1 ms with the targets moving on at their
+// rates within it (q_d + tau qd_d), and the inputs are left as they were set; a step that is
+// not a whole number of dt is refused and changes nothing.
+TEST_F(Scene, AdvanceStepsTheTargetsOnAtTheirRates) {
+  hd::SceneData by_hand = data_;
+  JointVector rate = JointVector::Zero();
+  rate[0] = 0.2;
+  rate[hd::finger_body(1, 0)] = 1.0;
+  data_.qd_desired[kRight] = rate;
+  const JointVector set = data_.q_desired[kRight];
+  ASSERT_TRUE(hd::advance(model_, data_, 0.01));
+  EXPECT_EQ(data_.q_desired[kRight], set);
+  by_hand.qd_desired[kRight] = rate;
+  for (int k = 1; k <= 10; ++k) {
+    by_hand.q_desired[kRight] = set + (k * model_.settings.dt) * rate;
+    hd::step(model_, by_hand);
+  }
+  EXPECT_EQ(data_.hands[kRight].q, by_hand.hands[kRight].q);
+  EXPECT_EQ(data_.hands[kRight].qd, by_hand.hands[kRight].qd);
+  EXPECT_GT(data_.hands[kRight].q[0], set[0]);  // it followed the moving target
+
+  const JointVector before = data_.hands[kRight].q;
+  EXPECT_FALSE(hd::advance(model_, data_, 0.0105));
+  EXPECT_EQ(data_.hands[kRight].q, before);
+}
+
 // The step allocates nothing, contacts or not.
 TEST_F(Scene, StepsAllocateNothing) {
   const hd::PanelParameters& p = model_.panel;

@@ -6,3 +6,5 @@ lifeline_add_test(fmi_api_test SOURCES fmi_api_test.cpp
                           hand_dynamics_fmu camera_rig_fmu stereo_render_fmu)
 target_compile_definitions(fmi_api_test PRIVATE
   LIFELINE_FMU_STAGING="${CMAKE_BINARY_DIR}/fmu_staging")
+lifeline_add_test(substeps_test SOURCES substeps_test.cpp)
+target_include_directories(substeps_test PRIVATE ${LIFELINE_SDK_DIR})
