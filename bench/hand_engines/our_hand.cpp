@@ -34,7 +34,7 @@ class OurHand final : public HandEngine {
   StepStats last_step() const override {
     StepStats stats;
     for (int i = 0; i < rows_->count; ++i) {
-      if (rows_->info[i].kind == hd::ConstraintKind::contact_normal) ++stats.contacts;
+      if (rows_->key[i].kind == hd::ConstraintKind::contact_normal) ++stats.contacts;
     }
     stats.rows = report_.constraint_rows;
     stats.solver_iterations = report_.solver.sweeps;
@@ -69,7 +69,7 @@ class OurHand final : public HandEngine {
  private:
   hd::HandModel model_;
   hd::HandData data_;
-  std::unique_ptr<hd::ConstraintRows> rows_;  // about 60 kB
+  std::unique_ptr<hd::ConstraintRows> rows_;  // about 170 kB
   hd::StepSettings settings_;
   hd::StepReport report_;
 };

@@ -79,11 +79,12 @@ class OurScene final : public HandEngine {
     // A contact's normal row is the one its friction rows name (projected_gauss_seidel.h).
     double impulse = 0.0;
     bool foreign = false;
+    const hd::ConstraintRows& rows = d.constraints;
     for (int r = 0; r + 1 < d.rows; ++r) {
-      if (d.problem.bounds[r + 1].friction_normal != r) continue;
-      impulse += d.impulse[r];
-      const hd::RowKey& key = d.row_key[r];
-      foreign = foreign || (d.impulse[r] > 0.0 && (key.hand != kRight || !shared_[key.b]));
+      if (rows.problem.bounds[r + 1].friction_normal != r) continue;
+      impulse += rows.impulse[r];
+      const hd::RowKey& key = rows.key[r];
+      foreign = foreign || (rows.impulse[r] > 0.0 && (key.hand != kRight || !shared_[key.b]));
     }
     foreign_steps_ += foreign;
     stats.normal_force = impulse / model_->settings.dt;

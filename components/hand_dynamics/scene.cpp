@@ -5,22 +5,10 @@
 
 #include "articulated_body.h"
 #include "crba.h"
-#include "delassus.h"
-#include "semi_implicit_euler.h"
 #include "substeps.h"
 
 namespace lifeline::hand_dynamics {
 namespace {
-
-constexpr int kContactRow = 0, kLimitRow = 1, kStopRow = 2;
-
-// An orthonormal tangent pair for a unit normal (the same for the same normal, so friction
-// impulses warm-start along the same directions).
-void tangents(const Vec3& n, Vec3& t1, Vec3& t2) {
-  const Vec3 helper = std::abs(n.x()) < 0.8 ? Vec3::UnitX() : Vec3::UnitY();
-  t1 = n.cross(helper).normalized();
-  t2 = n.cross(t1);
-}
 
 // Bounding spheres, so that the narrow phase runs only for pairs that may touch: most of the
 // 34 capsules x 6 shapes are far apart in every step.
@@ -38,25 +26,6 @@ bool may_touch(const Sphere& x, const Sphere& y, double margin) {
   const double reach = x.radius + y.radius + margin;
   return (x.centre - y.centre).squaredNorm() <= reach * reach;
 }
-
-struct Rows {
-  const SceneModel& model;
-  SceneData& data;
-  int n = 0;
-
-  bool full(int more) const { return n + more > kMaxConstraintRows; }
-
-  int add(const RowKey& key, int hand, double bias) {
-    const int r = n++;
-    data.row_key[r] = key;
-    data.row_hand[r] = hand;
-    data.hand_jacobian.row(r).setZero();
-    data.panel_jacobian.row(r).setZero();
-    data.bias[r] = bias;
-    data.problem.bounds[r] = RowBounds{};
-    return r;
-  }
-};
 
 }  // namespace
 
@@ -94,12 +63,13 @@ void reset(const SceneModel& model, SceneData& data) {
   data.residual = data.max_penetration = 0.0;
 }
 
-void step(const SceneModel& model, SceneData& data) {
-  const SceneSettings& s = model.settings;
-  const double dt = s.dt;
+namespace {
 
-  // 1. The hands' free velocities (3) under implicit PD (7).
-  std::array<JointVector, 2> free_velocity;
+// (7), (3): the hands' velocities without the constraints under the implicit PD, and the
+// panel's elements', implicit in their springs and dampers.
+void free_motion(const SceneModel& model, SceneData& data) {
+  const double dt = model.settings.dt;
+  Velocities& v = data.velocities;
   for (int h = 0; h < 2; ++h) {
     HandData& d = data.hands[h];
     const HandGains& g = model.gains[h];
@@ -108,139 +78,114 @@ void step(const SceneModel& model, SceneData& data) {
                             g.damping.cwiseProduct(d.qd - data.qd_desired[h]) -
                             dt * g.stiffness.cwiseProduct(d.qd);
     forward_dynamics(model.hands[h], d, tau);  // (2), and the articulated inertias
-    free_velocity[h] = d.qd + dt * d.qdd;      // (3)
+    v.hands[h] = d.qd + dt * d.qdd;            // (3)
   }
-
-  // 2. The panel's, implicit in its springs and dampers.
-  PanelVector panel_mass, panel_free;
-  {
-    const PanelVector f = panel_forces(model.panel, data.panel_q, data.panel_qd);
-    const PanelVector k = panel_stiffness(model.panel, data.panel_q);
-    for (int i = 0; i < kPanelCoordinates; ++i) {
-      const ElementParameters& e = model.panel.elements[i];
-      panel_mass[i] = e.inertia + dt * e.damping + dt * dt * k[i];
-      panel_free[i] = data.panel_qd[i] + dt * (f[i] - dt * k[i] * data.panel_qd[i]) / panel_mass[i];
-    }
+  const PanelVector f = panel_forces(model.panel, data.panel_q, data.panel_qd);
+  const PanelVector k = panel_stiffness(model.panel, data.panel_q);
+  for (int i = 0; i < kPanelCoordinates; ++i) {
+    const ElementParameters& e = model.panel.elements[i];
+    v.panel_inertia[i] = e.inertia + dt * e.damping + dt * dt * k[i];
+    v.panel[i] = data.panel_qd[i] + dt * (f[i] - dt * k[i] * data.panel_qd[i]) / v.panel_inertia[i];
   }
+}
 
-  // 3, 4. Contacts, limits and stops as rows.
-  Rows rows{model, data};
-  const PanelPose pose = panel_pose(model.panel, data.panel_q);
+// Every capsule of each hand against every shape of the panel, in that order; a hand's first
+// kMaxHandContacts contacts are kept.
+void find_contacts(const SceneModel& model, SceneData& data) {
+  const double margin = model.settings.margin;
+  data.pose = panel_pose(model.panel, data.panel_q);
+  const PanelPose& pose = data.pose;
   std::array<Sphere, kPanelShapes> shape_bounds;
   for (int sh = 0; sh < kPanelShapes; ++sh)
     shape_bounds[sh] =
         pose.is_box[sh] ? bounding_sphere(pose.box[sh]) : bounding_sphere(pose.capsule[sh]);
+  for (int h = 0; h < 2; ++h) {
+    int& n = data.found_count[h];
+    n = 0;
+    for (int c = 0; c < kHandCapsules && n < kMaxHandContacts; ++c) {
+      const Capsule capsule = hand_capsule(model, data, h, c);
+      const Sphere bounds = bounding_sphere(capsule);
+      for (int sh = 0; sh < kPanelShapes && n < kMaxHandContacts; ++sh) {
+        if (!may_touch(bounds, shape_bounds[sh], margin)) continue;
+        ContactPoint points[kMaxPairContacts];
+        const int found = pose.is_box[sh] ? collide(capsule, pose.box[sh], margin, points)
+                                          : collide(capsule, pose.capsule[sh], margin, points);
+        for (int k = 0; k < found && n < kMaxHandContacts; ++k)
+          data.found[h][n++] = {c, sh, k, points[k]};
+      }
+    }
+  }
+}
+
+// A found contact's rows: the hand's body against the panel shape, which moves with the panel.
+void add_contact_rows(const SceneModel& model, SceneData& data, int h, const FoundContact& f) {
+  const SceneSettings& s = model.settings;
+  const ContactPoint& p = f.at;
+  ++data.contacts;
+  data.max_penetration = std::max(data.max_penetration, p.depth);
+  const double normal_bias = (p.depth > 0.0 ? -s.erp * p.depth : -p.depth) / s.dt;
+  const ObstacleJacobian moves =
+      panel_point_jacobian(model.panel, data.pose, static_cast<PanelShape>(f.shape), p.point);
+  add_contact(data.constraints,
+              {ConstraintKind::contact_normal, h, f.capsule, f.shape, 3 * f.point}, model.hands[h],
+              data.hands[h], {model.capsules[f.capsule].body, p.point, p.normal, normal_bias},
+              s.friction, &moves);
+}
+
+// The elements' stops near or about to be passed, at 5 % of their travel.
+void add_panel_stops(const SceneModel& model, SceneData& data) {
+  const SceneSettings& s = model.settings;
+  ConstraintRows& rows = data.constraints;
+  for (int i = 0; i < kPanelCoordinates && !rows.full(2); ++i) {
+    const ElementParameters& e = model.panel.elements[i];
+    const double q = data.panel_q[i], ahead = q + s.dt * data.velocities.panel[i];
+    const double margin = 0.05 * (e.upper - e.lower);
+    if (std::min(q, ahead) < e.lower + margin) {
+      const int row = rows.add({ConstraintKind::panel_lower_stop, -1, i, 0, 0},
+                               limit_bias(q - e.lower, s.limit_correction, s.dt));
+      rows.panel_jacobian(row, i) = 1.0;
+    }
+    if (std::max(q, ahead) > e.upper - margin) {
+      const int row = rows.add({ConstraintKind::panel_upper_stop, -1, i, 0, 0},
+                               limit_bias(e.upper - q, s.limit_correction, s.dt));
+      rows.panel_jacobian(row, i) = -1.0;
+    }
+  }
+}
+
+// The rows of (4): each hand's contacts (while three more rows fit) and joint limits, then the
+// elements' stops.
+void build_rows(const SceneModel& model, SceneData& data) {
+  const SceneSettings& s = model.settings;
+  ConstraintRows& rows = data.constraints;
+  rows.clear();
   data.contacts = 0;
   data.max_penetration = 0.0;
   for (int h = 0; h < 2; ++h) {
-    const HandModel& hm = model.hands[h];
-    const HandData& hd = data.hands[h];
-    for (int c = 0; c < kHandCapsules; ++c) {
-      const Capsule capsule = hand_capsule(model, data, h, c);
-      const Sphere bounds = bounding_sphere(capsule);
-      for (int sh = 0; sh < kPanelShapes; ++sh) {
-        if (!may_touch(bounds, shape_bounds[sh], s.margin)) continue;
-        ContactPoint points[kMaxPairContacts];
-        const int found = pose.is_box[sh] ? collide(capsule, pose.box[sh], s.margin, points)
-                                          : collide(capsule, pose.capsule[sh], s.margin, points);
-        for (int k = 0; k < found && !rows.full(3); ++k) {
-          const ContactPoint& p = points[k];
-          ++data.contacts;
-          data.max_penetration = std::max(data.max_penetration, p.depth);
-          Vec3 t1, t2;
-          tangents(p.normal, t1, t2);
-          const double normal_bias = (p.depth > 0.0 ? -s.erp * p.depth : -p.depth) / dt;
-          const Eigen::Matrix<double, 3, kPanelCoordinates> moves =
-              panel_point_jacobian(model.panel, pose, static_cast<PanelShape>(sh), p.point);
-          const Vec3 directions[3] = {p.normal, t1, t2};
-          const int normal = rows.n;
-          for (int r = 0; r < 3; ++r) {
-            const int row =
-                rows.add({kContactRow, h, c, sh, 2 * k + 100 * r}, h, r == 0 ? normal_bias : 0.0);
-            data.hand_jacobian.row(row) =
-                point_jacobian_row(hm, hd, model.capsules[c].body, p.point, directions[r])
-                    .transpose();
-            // The obstacle's point moves with the panel: relative velocity hand - obstacle.
-            data.panel_jacobian.row(row) = -(directions[r].transpose() * moves);
-            if (r > 0) {
-              // Box friction inscribed in the cone: |lambda_t| <= mu / sqrt 2 lambda_n.
-              data.problem.bounds[row].friction_normal = normal;
-              data.problem.bounds[row].friction_coefficient = s.friction / std::sqrt(2.0);
-            }
-          }
-        }
-      }
-    }
-    // The hand's joint limits near or about to be passed.
-    for (int j = 0; j < kDof && !rows.full(1); ++j) {
-      const Body& b = hm.body(j);
-      const double q = hd.q[j], ahead = q + dt * free_velocity[h][j];
-      if (hm.has_lower_limit(j) && std::min(q, ahead) < b.lower_limit + s.limit_margin) {
-        const int row = rows.add({kLimitRow, h, j, 0, 0}, h,
-                                 limit_bias(q - b.lower_limit, s.limit_correction, dt));
-        data.hand_jacobian(row, j) = 1.0;
-      } else if (hm.has_upper_limit(j) && std::max(q, ahead) > b.upper_limit - s.limit_margin) {
-        const int row = rows.add({kLimitRow, h, j, 1, 0}, h,
-                                 limit_bias(b.upper_limit - q, s.limit_correction, dt));
-        data.hand_jacobian(row, j) = -1.0;
-      }
-    }
+    for (int k = 0; k < data.found_count[h] && !rows.full(3); ++k)
+      add_contact_rows(model, data, h, data.found[h][k]);
+    add_joint_limits(rows, h, model.hands[h], data.hands[h], data.velocities.hands[h],
+                     {s.limit_margin, s.limit_correction, s.dt});
   }
-  // The elements' stops.
-  for (int i = 0; i < kPanelCoordinates && !rows.full(2); ++i) {
-    const ElementParameters& e = model.panel.elements[i];
-    const double q = data.panel_q[i], ahead = q + dt * panel_free[i];
-    const double margin = 0.05 * (e.upper - e.lower);
-    if (std::min(q, ahead) < e.lower + margin) {
-      const int row =
-          rows.add({kStopRow, -1, i, 0, 0}, -1, limit_bias(q - e.lower, s.limit_correction, dt));
-      data.panel_jacobian(row, i) = 1.0;
-    }
-    if (std::max(q, ahead) > e.upper - margin) {
-      const int row =
-          rows.add({kStopRow, -1, i, 1, 0}, -1, limit_bias(e.upper - q, s.limit_correction, dt));
-      data.panel_jacobian(row, i) = -1.0;
-    }
-  }
-  const int n = rows.n;
-  data.rows = n;
+  add_panel_stops(model, data);
+  data.rows = rows.count;
+}
 
-  // The responses: (M + D)^-1 J^T per hand row by test forces, the panel's diagonal.
-  for (int r = 0; r < n; ++r)
-    if (data.row_hand[r] >= 0)
-      data.hand_response.col(r) =
-          inverse_mass_times(model.hands[data.row_hand[r]], data.hands[data.row_hand[r]],
-                             data.hand_jacobian.row(r).transpose());
-
-  // (4): A and b.
-  MixedLcp& lcp = data.problem;
-  lcp.A.resize(n, n);
-  lcp.b.resize(n);
-  for (int i = 0; i < n; ++i) {
-    const int hi = data.row_hand[i];
-    double b = data.bias[i] + data.panel_jacobian.row(i).dot(panel_free.transpose());
-    if (hi >= 0) b += data.hand_jacobian.row(i).dot(free_velocity[hi].transpose());
-    lcp.b[i] = b;
-    for (int j = i; j < n; ++j) {
-      double a = 0.0;
-      if (hi >= 0 && data.row_hand[j] == hi)
-        a += data.hand_jacobian.row(i).dot(data.hand_response.col(j).transpose());
-      for (int k = 0; k < kPanelCoordinates; ++k)
-        a += data.panel_jacobian(i, k) * data.panel_jacobian(j, k) / panel_mass[k];
-      lcp.A(i, j) = lcp.A(j, i) = a;
-    }
-  }
-
-  // 5. Warm start from the same rows of the last step, then PGS.
-  data.impulse.setZero(n);
+// PGS for (4), warm-started from the last step's impulses of the same rows, which it then
+// remembers.
+void solve(const SceneModel& model, SceneData& data) {
+  ConstraintRows& rows = data.constraints;
+  const int n = rows.count;
+  rows.impulse.setZero(n);
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < data.last_rows; ++j)
-      if (data.last_key[j] == data.row_key[i]) {
-        data.impulse[i] = data.last_impulse[j];
+      if (data.last_key[j] == rows.key[i]) {
+        rows.impulse[i] = data.last_impulse[j];
         break;
       }
   if (n > 0) {
-    const PgsResult result = projected_gauss_seidel(lcp, data.impulse, s.solver);
+    const PgsResult result =
+        projected_gauss_seidel(rows.problem, rows.impulse, model.settings.solver);
     data.iterations = result.sweeps;
     data.residual = result.residual;
   } else {
@@ -248,27 +193,35 @@ void step(const SceneModel& model, SceneData& data) {
     data.residual = 0.0;
   }
   for (int i = 0; i < n; ++i) {
-    data.last_key[i] = data.row_key[i];
-    data.last_impulse[i] = data.impulse[i];
+    data.last_key[i] = rows.key[i];
+    data.last_impulse[i] = rows.impulse[i];
   }
   data.last_rows = n;
+}
 
-  // 6. (5) and (6).
-  for (int h = 0; h < 2; ++h) data.hands[h].qd = free_velocity[h];
-  data.panel_qd = panel_free;
-  for (int r = 0; r < n; ++r) {
-    const double lambda = data.impulse[r];
-    if (lambda == 0.0) continue;
-    if (data.row_hand[r] >= 0)
-      data.hands[data.row_hand[r]].qd += lambda * data.hand_response.col(r);
-    for (int k = 0; k < kPanelCoordinates; ++k)
-      data.panel_qd[k] += lambda * data.panel_jacobian(r, k) / panel_mass[k];
-  }
+// (5) and (6): the impulses' velocities, then the positions.
+void integrate(const SceneModel& model, SceneData& data) {
+  const double dt = model.settings.dt;
+  apply_impulses(data.constraints, data.velocities);
   for (int h = 0; h < 2; ++h) {
-    data.hands[h].q += dt * data.hands[h].qd;
-    forward_kinematics(model.hands[h], data.hands[h]);
+    HandData& d = data.hands[h];
+    d.qd = data.velocities.hands[h];
+    d.q += dt * d.qd;
+    forward_kinematics(model.hands[h], d);
   }
+  data.panel_qd = data.velocities.panel;
   data.panel_q += dt * data.panel_qd;
+}
+
+}  // namespace
+
+void step(const SceneModel& model, SceneData& data) {
+  free_motion(model, data);
+  find_contacts(model, data);
+  build_rows(model, data);
+  assemble_delassus(model.hands, data.hands, data.velocities, data.constraints);
+  solve(model, data);
+  integrate(model, data);
 }
 
 bool advance(const SceneModel& model, SceneData& data, double h) {

@@ -2,17 +2,19 @@
 // with the panel's elements as bodies in the same mixed LCP (4). MuJoCo's split: SceneModel
 // is fixed for a run, SceneData holds everything a step writes, preallocated.
 //
-// One step of dt:
-//   1. PD torques (7) toward q_d, qd_d, with the damping and stiffness treated implicitly:
-//      (M + dt Kd + dt^2 Kp) dqd = dt (Q_pd(q, qd) - dt Kp qd - C), by ABA with dt Kd + dt^2 Kp
-//      added to each joint's d_i (HandData::implicit_diagonal). Explicit PD would need
-//      dt kd lambda_max(M^-1) < 2, which the light fingertips break at 1 ms.
-//   2. the same for the panel's elements (springs, detents, dampers), diagonal;
-//   3. contacts: every capsule of a hand against every shape of the panel (collision.h);
-//   4. rows: contact normals and box friction, the hands' joint limits, the elements' stops;
-//      A = J M^-1 J^T summed over the hands (test forces, delassus.h) and the elements;
-//   5. PGS (4) warm-started from the last step's impulses of the same contacts;
-//   6. velocities corrected by the impulses (5), positions advanced (6).
+// One step of dt is one call per stage (scene.cpp, step), as MuJoCo's mj_step:
+//   free_motion   PD torques (7) toward q_d, qd_d, with the damping and stiffness treated
+//                 implicitly: (M + dt Kd + dt^2 Kp) dqd = dt (Q_pd(q, qd) - dt Kp qd - C), by
+//                 ABA with dt Kd + dt^2 Kp added to each joint's d_i (implicit_diagonal; explicit
+//                 PD would need dt kd lambda_max(M^-1) < 2, which the light fingertips break at
+//                 1 ms), giving qd' of (3); the same for the panel's elements (springs,
+//                 detents, dampers), diagonal;
+//   find_contacts every capsule of a hand against every shape of the panel (collision.h);
+//   build_rows    contact normals and box friction, the hands' joint limits, the elements'
+//                 stops (delassus.h);
+//   assemble      A = J M^-1 J^T summed over the hands (test forces) and the elements, and b;
+//   solve         PGS (4), warm-started from the last step's impulses of the same rows;
+//   integrate     velocities corrected by the impulses (5), positions advanced (6).
 // Drift: a penetration is removed at erp per step through the normal row's bias (velocity-
 // level Baumgarte); a gap within the margin allows exactly the speed that closes it.
 #pragma once
@@ -20,6 +22,7 @@
 #include <array>
 
 #include "collision.h"
+#include "delassus.h"
 #include "hand_data.h"
 #include "panel_elements.h"
 #include "projected_gauss_seidel.h"
@@ -68,13 +71,15 @@ struct SceneModel {
   SceneSettings settings;
 };
 
-// Who a constraint row belongs to, for warm starting the same contact in the next step.
-struct RowKey {
-  int kind = 0;   // 0 contact (normal, then two friction rows), 1 hand limit, 2 panel stop
-  int hand = -1;  // 0 left, 1 right, -1 none
-  int a = 0, b = 0, c = 0;  // contact: capsule, panel shape, point; limit: joint, side
-  bool operator==(const RowKey&) const = default;
+// A contact find_contacts found: a hand's capsule against a panel shape, the pair's point.
+struct FoundContact {
+  int capsule = 0;
+  int shape = 0;
+  int point = 0;
+  ContactPoint at;
 };
+// A hand's contacts beyond what the rows can hold (3 each) are never used.
+inline constexpr int kMaxHandContacts = kMaxConstraintRows / 3;
 
 struct SceneData {
   std::array<HandData, 2> hands;
@@ -88,15 +93,13 @@ struct SceneData {
   double residual = 0.0;         // largest complementarity violation after the solve
   double max_penetration = 0.0;  // m, deepest contact found at the start of the step
 
-  // Workspace, preallocated (kMaxConstraintRows rows).
-  std::array<int, kMaxConstraintRows> row_hand{};
-  std::array<RowKey, kMaxConstraintRows> row_key{};
-  Eigen::Matrix<double, kMaxConstraintRows, kDof, Eigen::RowMajor> hand_jacobian;
-  Eigen::Matrix<double, kDof, kMaxConstraintRows> hand_response;  // (M + D)^-1 J^T
-  Eigen::Matrix<double, kMaxConstraintRows, kPanelCoordinates, Eigen::RowMajor> panel_jacobian;
-  std::array<double, kMaxConstraintRows> bias{};
-  MixedLcp problem;
-  ConstraintVector impulse;
+  // Workspace, preallocated, in the order the stages write it.
+  Velocities velocities;  // free_motion's qd' of (3); integrate's of (5)
+  PanelPose pose;         // the panel's shapes where find_contacts found them
+  std::array<std::array<FoundContact, kMaxHandContacts>, 2> found;
+  std::array<int, 2> found_count{};
+  ConstraintRows constraints;
+  // The last step's rows and impulses, for the warm start.
   std::array<RowKey, kMaxConstraintRows> last_key{};
   std::array<double, kMaxConstraintRows> last_impulse{};
   int last_rows = 0;

@@ -1,6 +1,8 @@
-// One step of the paper's scheme: PD torques (7), the unconstrained velocity (3), the mixed
-// LCP (4) over the contacts the caller found and the joint limits about to be passed, the
-// velocity correction (5) and the position update (6).
+// One step of the paper's scheme for a lone hand: PD torques (7), the unconstrained velocity
+// (3), the mixed LCP (4) over the contacts the caller found and the joint limits about to be
+// passed, the velocity correction (5) and the position update (6). The same pipeline stages
+// as the scene's (delassus.h), with explicit torques and no panel: what the tests and the
+// engine comparison (bench/hand_engines) step.
 #pragma once
 
 #include "delassus.h"
@@ -22,12 +24,6 @@ struct PdGains {
 // within dt kd lambda_max(M^-1) < 2 (REFERENCE.md 5.3). Too soft to press the panel: the
 // scene (scene.h) treats its stronger gains implicitly instead.
 PdGains explicit_gains();
-
-// The bias of a one-sided limit row: an open gap allows the speed that closes it in one step
-// (gap / dt), a violation (gap < 0) is pushed back by `correction` of it per step.
-inline double limit_bias(double gap, double correction, double dt) {
-  return (gap >= 0.0 ? gap : correction * gap) / dt;
-}
 
 // (7): Q_e = -k_p (q - q_d) - k_d (qd - qd_d).
 JointVector pd_torques(const PdGains& gains, const HandData& data, const JointVector& q_desired,
@@ -52,10 +48,10 @@ struct StepReport {
 };
 
 // Advances data by settings.dt under the generalized forces tau held over the step. rows holds
-// the contacts found at data.q (add_contact after forward_kinematics, having cleared the last
-// step's rows), with their impulses as a warm start; the limit rows of joints within
-// limit_margin of a limit, or whose free motion would pass one, are appended (a row lets q reach
-// the limit exactly and pushes a violation back by limit_correction per step; rows past
+// the contacts found at data.q (add_contact on hand 0 after forward_kinematics, having cleared
+// the last step's rows), with their impulses as a warm start; the limit rows of joints within
+// limit_margin of a limit, or whose free motion would pass one, are appended (a row lets q
+// reach the limit exactly and pushes a violation back by limit_correction per step; rows past
 // kMaxConstraintRows are dropped, StepReport::constraint_rows counts those solved).
 // After the step rows has the Jacobians, M^-1 J^T and impulses of this step. (5) is applied as
 // the constraint impulse, qd = qd' + M^-1 J^T lambda, so the velocity terms are not counted a

@@ -35,7 +35,8 @@ Vec3 index_tip(const world::HandModel& model, const JointVector& q) {
   d.q = q;
   world::forward_kinematics(model, d);
   const int distal = world::finger_body(kIndex, 2);
-  return world::body_point(d, distal, Vec3(world::eva_glove_hand().fingers[1].phalanges[2].length, 0, 0));
+  return world::body_point(d, distal,
+                           Vec3(world::eva_glove_hand().fingers[1].phalanges[2].length, 0, 0));
 }
 
 Vec3 index_direction(const world::HandModel& model, const JointVector& q) {
@@ -86,12 +87,14 @@ TEST(GestureIk, KeepsTheFingersWithinTheirLimits) {
   for (int i = world::kBaseDof; i < world::kDof; ++i) posture[i] = i % 2 == 0 ? 3.0 : -3.0;
   const Vec3 tip(0.28, -0.1, 0.12);
   const auto goals = dv::fingertip_goals(kIndex, tip, Vec3::UnitZ());
-  const dv::IkResult r = dv::solve_ik(model, goals, posture, world::neutral_pose(world::Side::left));
+  const dv::IkResult r =
+      dv::solve_ik(model, goals, posture, world::neutral_pose(world::Side::left));
   EXPECT_TRUE(r.converged);
   EXPECT_LT((index_tip(model, r.q) - tip).norm(), 1e-3);
   expect_within_limits(model, r.q);
   // Deterministic: the same question, the same answer.
-  const dv::IkResult again = dv::solve_ik(model, goals, posture, world::neutral_pose(world::Side::left));
+  const dv::IkResult again =
+      dv::solve_ik(model, goals, posture, world::neutral_pose(world::Side::left));
   EXPECT_EQ(again.q, r.q);
 }
 
@@ -385,10 +388,13 @@ TEST(GraspAndHold, SqueezesWithEqualForcesOfTheSetSize) {
        [&](double time, const hd::SceneModel& model, const hd::SceneData& data) {
          if (time <= 2.0) return;  // the grasp ends at 1.6 s; held still from 2.0 s
          for (int r = 0; r < data.rows; ++r) {
-           const hd::RowKey& key = data.row_key[r];
-           if (key.kind != 0 || key.hand != 1 || key.b != world::kGrip || key.c >= 100) continue;
-           if (key.a == thumb) force[0] += data.impulse[r] / model.settings.dt;
-           if (key.a == little) force[1] += data.impulse[r] / model.settings.dt;
+           const hd::RowKey& key = data.constraints.key[r];
+           if (key.kind != hd::ConstraintKind::contact_normal || key.hand != 1 ||
+               key.b != world::kGrip)
+             continue;
+           const double impulse = data.constraints.impulse[r];
+           if (key.a == thumb) force[0] += impulse / model.settings.dt;
+           if (key.a == little) force[1] += impulse / model.settings.dt;
          }
          ++samples;
        });

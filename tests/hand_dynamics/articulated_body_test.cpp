@@ -27,9 +27,9 @@ using hd::JointMatrix;
 using hd::JointVector;
 using hd::Side;
 using hd::Vec3;
+using lifeline::testing::allocation_count;
 using lifeline::world::testing::random_configuration;
 using lifeline::world::testing::random_rates;
-using lifeline::testing::allocation_count;
 
 namespace {
 
@@ -338,7 +338,8 @@ TEST(SemiImplicitEuler, FingertipsRestOnALedge) {
       row_of[f - 1] = -1;
       if (gap > 0.005) continue;
       const double bias = (gap >= 0.0 ? gap : 0.2 * gap) / settings.dt;
-      const int row = hd::add_contact(hand, data, rows, tip, point, -Vec3::UnitZ(), kMu, bias);
+      const int row = hd::add_contact(rows, {.hand = 0, .a = tip}, hand, data,
+                                      {tip, point, -Vec3::UnitZ(), bias}, kMu);
       rows.impulse.segment<3>(row) = last_impulse[f - 1];
       row_of[f - 1] = row;
     }
@@ -381,7 +382,7 @@ TEST(SemiImplicitEuler, StepAllocatesNothing) {
     hd::forward_kinematics(hand, data);
     const int tip = hd::finger_body(1, 2);
     const Vec3 point = hd::body_point(data, tip, Vec3(0.018, 0.0, 0.0));
-    hd::add_contact(hand, data, rows, tip, point, Vec3::UnitZ(), 0.5, 0.0);
+    hd::add_contact(rows, {.hand = 0, .a = tip}, hand, data, {tip, point, Vec3::UnitZ()}, 0.5);
     // A finger closing fast on its extension limit: a limit row as well.
     data.q[hd::finger_body(2, 1)] = 0.001;
     data.qd[hd::finger_body(2, 1)] = -5.0;

@@ -42,6 +42,7 @@ struct Scene {
   hd::HandData data;
   hd::ConstraintRows rows;
   JointVector free_velocity;
+  hd::Velocities free;  // free_velocity as hand 0's
 
   Scene(std::mt19937& rng, int contacts, double phi = std::nan("")) {
     data.q = random_configuration(hand, rng);
@@ -51,13 +52,17 @@ struct Scene {
     for (int c = 0; c < contacts; ++c) {
       const int body = c == 0 ? hd::kPalm : hd::kBaseDof + (7 * c) % hd::kFingerDof;
       const Vec3 point = hd::body_point(data, body, Vec3(0.01, 0.3 * u(rng) * 0.01, 0.008));
-      hd::add_contact(hand, data, rows, body, point, random_unit(rng), 0.6, 0.0);
+      hd::add_contact(rows, {.hand = 0, .a = body}, hand, data, {body, point, random_unit(rng)},
+                      0.6);
     }
-    hd::add_joint_limit(rows, hd::finger_body(1, 1), hd::ConstraintKind::joint_lower_limit, 0.0);
-    hd::add_joint_limit(rows, hd::finger_body(3, 0), hd::ConstraintKind::joint_upper_limit, 0.0);
+    hd::add_joint_limit(rows, 0, hd::finger_body(1, 1), hd::ConstraintKind::joint_lower_limit, 0.0);
+    hd::add_joint_limit(rows, 0, hd::finger_body(3, 0), hd::ConstraintKind::joint_upper_limit, 0.0);
     for (int i = 0; i < hd::kDof; ++i) free_velocity[i] = (i < 3 ? 0.2 : 1.0) * u(rng);
-    hd::assemble_delassus(hand, data, free_velocity, rows);
+    free.hands[0] = free_velocity;
+    assemble();
   }
+
+  void assemble() { hd::assemble_delassus({&hand, 1}, {&data, 1}, free, rows); }
 };
 
 MatrixXd dense_delassus(const Scene& s) {
@@ -139,7 +144,9 @@ TEST(Delassus, ContactRowsAreNormalAndOrthonormalTangents) {
     hd::ConstraintRows rows;
     const int body = hd::finger_body(2, 2);
     const Vec3 point = hd::body_point(data, body, Vec3(0.02, 0, 0));
-    ASSERT_EQ(hd::add_contact(hand, data, rows, body, point, normal, 0.8, -0.01), 0);
+    ASSERT_EQ(hd::add_contact(rows, {.hand = 0, .a = body}, hand, data,
+                              {body, point, normal, -0.01}, 0.8),
+              0);
     ASSERT_EQ(rows.count, 3);
     // Rows are the velocity of the point along n, t1, t2: recover the velocity from them.
     const Vec3 v = hd::point_velocity(hand, data, body, point);
@@ -147,10 +154,10 @@ TEST(Delassus, ContactRowsAreNormalAndOrthonormalTangents) {
     for (int i = 0; i < 3; ++i) along[i] = rows.jacobian.row(i).dot(data.qd);
     EXPECT_NEAR(along[0], normal.dot(v), 1e-14);
     EXPECT_NEAR(along.norm(), v.norm(), 1e-14);  // an orthonormal frame keeps the length
-    EXPECT_EQ(rows.info[0].kind, hd::ConstraintKind::contact_normal);
-    EXPECT_EQ(rows.info[0].bias, -0.01);
-    EXPECT_EQ(rows.info[1].normal_row, 0);
-    EXPECT_DOUBLE_EQ(rows.info[2].friction_coefficient, 0.8 / std::numbers::sqrt2);
+    EXPECT_EQ(rows.key[0].kind, hd::ConstraintKind::contact_normal);
+    EXPECT_EQ(rows.bias[0], -0.01);
+    EXPECT_EQ(rows.problem.bounds[1].friction_normal, 0);
+    EXPECT_DOUBLE_EQ(rows.problem.bounds[2].friction_coefficient, 0.8 / std::numbers::sqrt2);
   }
 }
 
@@ -368,7 +375,7 @@ TEST(ProjectedGaussSeidel, HandContactsStayInsideTheFrictionCone) {
   for (int trial = 0; trial < 10; ++trial) {
     Scene s(rng, 2 + trial % 4);
     for (int i = 0; i < s.rows.count; ++i) {
-      if (s.rows.info[i].kind == hd::ConstraintKind::contact_normal) {
+      if (s.rows.key[i].kind == hd::ConstraintKind::contact_normal) {
         s.rows.problem.b[i] = -std::abs(s.rows.problem.b[i]);  // every contact closing
       }
     }
@@ -378,7 +385,7 @@ TEST(ProjectedGaussSeidel, HandContactsStayInsideTheFrictionCone) {
     EXPECT_LE(result.residual, settings.tolerance);
     expect_lcp_solution(s.rows.problem, s.rows.impulse, 1e-8);
     for (int i = 0; i < s.rows.count; ++i) {
-      if (s.rows.info[i].kind != hd::ConstraintKind::contact_normal) continue;
+      if (s.rows.key[i].kind != hd::ConstraintKind::contact_normal) continue;
       const double normal = s.rows.impulse[i];
       const double tangential = s.rows.impulse.segment<2>(i + 1).norm();
       EXPECT_LE(tangential, 0.6 * normal + 1e-12) << trial << " row " << i;
@@ -398,7 +405,7 @@ TEST(ProjectedGaussSeidel, HandProblemsAgreeWithLemke) {
     Scene s(rng, contacts);
     const int m = 3 * contacts;  // drop the limit rows: Lemke gets the contacts' box-friction LCP
     s.rows.count = m;
-    hd::assemble_delassus(s.hand, s.data, s.free_velocity, s.rows);
+    s.assemble();
     for (int c = 0; c < contacts; ++c) s.rows.problem.b[3 * c] = -0.1 - 0.1 * c;
     hd::ConstraintVector lambda;
     const hd::PgsResult result = hd::projected_gauss_seidel(s.rows.problem, lambda, settings);
@@ -420,7 +427,7 @@ TEST(ProjectedGaussSeidel, WarmStartReducesSweeps) {
   for (int trial = 0; trial < 5; ++trial) {
     Scene s(rng, 4);
     for (int i = 0; i < s.rows.count; ++i) {
-      if (s.rows.info[i].kind == hd::ConstraintKind::contact_normal) {
+      if (s.rows.key[i].kind == hd::ConstraintKind::contact_normal) {
         s.rows.problem.b[i] = -std::abs(s.rows.problem.b[i]) - 0.05;
       }
     }
