@@ -58,6 +58,7 @@ include(LifelineFmu)
 add_subdirectory(common)
 add_subdirectory(fmi)
 add_subdirectory(tracker)
+add_subdirectory(world)
 add_subdirectory(components)
 add_subdirectory(master)
 
@@ -74,8 +75,7 @@ if(LIFELINE_BUILD_BENCH)
   endif()
 endif()
 
-# The master imports FMUs it has never seen: it builds on fmi/ and tracker/, on nothing in
-# components/ (cmake/LifelineLayers.cmake). hand_dynamics_model is tracker's source of the
-# glove's range until world/ holds the hands' description.
+# The master imports FMUs it has never seen: it builds on fmi/, common/, world/ and tracker/,
+# on nothing in components/ (cmake/LifelineLayers.cmake).
 include(LifelineLayers)
-lifeline_forbid_links(FROM master FORBIDDEN components ALLOW hand_dynamics_model)
+lifeline_forbid_links(FROM master FORBIDDEN components)

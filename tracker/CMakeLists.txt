@@ -4,8 +4,6 @@
 # (mapping) and recorded traces of either (trace).
 add_library(lifeline_tracker STATIC packet.cpp mapping.cpp trace.cpp udp_bridge.cpp)
 target_include_directories(lifeline_tracker PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-# The glove's flex range (M2) is read from hand_dynamics' joint table until world/ holds the
-# hands' description (issue 13, item 3); then this links that, and the layering check at the
-# end of the top-level CMakeLists.txt stops allowing hand_dynamics_model.
-target_link_libraries(lifeline_tracker PUBLIC Threads::Threads
-                      PUBLIC lifeline_common PRIVATE hand_dynamics_model Eigen3::Eigen lifeline_warnings)
+# The glove's flex range (M2) is the hands' joint table, from world/.
+target_link_libraries(lifeline_tracker PUBLIC Threads::Threads lifeline_common
+                      PRIVATE lifeline_world Eigen3::Eigen lifeline_warnings)

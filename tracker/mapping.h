@@ -16,7 +16,7 @@ struct ControllerMount {
   std::array<double, 4> rotation{1, 0, 0, 0};  // unit quaternion w, x, y, z: R_offset, C -> H
 };
 
-// The left hand is the mirror image of the right in the x-z plane (hand_parameters.h), and so
+// The left hand is the mirror image of the right in the x-z plane (world/hand.h), and so
 // is its strapped controller: points t -> M t, rotations R -> M R M, M = diag(1, -1, 1).
 ControllerMount mirrored(const ControllerMount& mount);
 

@@ -2,17 +2,19 @@
 // with the panel's elements as bodies in the same mixed LCP (4). MuJoCo's split: SceneModel
 // is fixed for a run, SceneData holds everything a step writes, preallocated.
 //
-// One step of dt:
-//   1. PD torques (7) toward q_d, qd_d, with the damping and stiffness treated implicitly:
-//      (M + dt Kd + dt^2 Kp) dqd = dt (Q_pd(q, qd) - dt Kp qd - C), by ABA with dt Kd + dt^2 Kp
-//      added to each joint's d_i (HandData::implicit_diagonal). Explicit PD would need
-//      dt kd lambda_max(M^-1) < 2, which the light fingertips break at 1 ms.
-//   2. the same for the panel's elements (springs, detents, dampers), diagonal;
-//   3. contacts: every capsule of a hand against every shape of the panel (collision.h);
-//   4. rows: contact normals and box friction, the hands' joint limits, the elements' stops;
-//      A = J M^-1 J^T summed over the hands (test forces, delassus.h) and the elements;
-//   5. PGS (4) warm-started from the last step's impulses of the same contacts;
-//   6. velocities corrected by the impulses (5), positions advanced (6).
+// One step of dt is one call per stage (scene.cpp, step), as MuJoCo's mj_step:
+//   free_motion   PD torques (7) toward q_d, qd_d, with the damping and stiffness treated
+//                 implicitly: (M + dt Kd + dt^2 Kp) dqd = dt (Q_pd(q, qd) - dt Kp qd - C), by
+//                 ABA with dt Kd + dt^2 Kp added to each joint's d_i (implicit_diagonal; explicit
+//                 PD would need dt kd lambda_max(M^-1) < 2, which the light fingertips break at
+//                 1 ms), giving qd' of (3); the same for the panel's elements (springs,
+//                 detents, dampers), diagonal;
+//   find_contacts every capsule of a hand against every shape of the panel (collision.h);
+//   build_rows    contact normals and box friction, the hands' joint limits, the elements'
+//                 stops (delassus.h);
+//   assemble      A = J M^-1 J^T summed over the hands (test forces) and the elements, and b;
+//   solve         PGS (4), warm-started from the last step's impulses of the same rows;
+//   integrate     velocities corrected by the impulses (5), positions advanced (6).
 // Drift: a penetration is removed at erp per step through the normal row's bias (velocity-
 // level Baumgarte); a gap within the margin allows exactly the speed that closes it.
 #pragma once
@@ -20,31 +22,35 @@
 #include <array>
 
 #include "collision.h"
-#include "hand_model.h"
-#include "hand_parameters.h"
-#include "panel.h"
+#include "delassus.h"
+#include "hand_data.h"
+#include "panel_elements.h"
 #include "projected_gauss_seidel.h"
+#include "world/panel.h"
 
 namespace lifeline::hand_dynamics {
+
+using world::panel_coordinates;
+using world::panel_point_jacobian;
+using world::panel_pose;
+using world::panel_readings;
+using world::panel_rest;
+using world::PanelCoordinate;
+using world::PanelPose;
+using world::PanelReadings;
+using world::PanelShape;
+using world::safer_hand_controller;
+using enum world::PanelCoordinate;
+using enum world::PanelShape;
 
 struct HandGains {
   JointVector stiffness = JointVector::Zero();  // N/m, N m/rad
   JointVector damping = JointVector::Zero();    // N s/m, N m s/rad
 };
 
-// A grip strong enough to press the panel (a fingertip press of several newtons against a
-// 1 cm target offset), each joint damped critically for its own inertia at the neutral pose.
+// world's tracking stiffness (strong enough to press the panel), each joint damped critically
+// for its own inertia at q = 0.
 HandGains default_gains(const HandModel& model);
-
-// The collision shapes of a hand: capsules fixed in bodies (two across the palm, one per
-// phalanx), from the parameter table.
-struct HandCapsule {
-  int body;
-  Vec3 a, b;  // in the body's frame
-  double radius;
-};
-inline constexpr int kHandCapsules = 2 + kFingerDof;
-std::array<HandCapsule, kHandCapsules> hand_capsules(const HandParameters& p);
 
 struct SceneSettings {
   double dt = 1e-3;  // s, one step; the FMU takes as many as a communication step holds
@@ -65,17 +71,19 @@ struct SceneModel {
   SceneSettings settings;
 };
 
-// Who a constraint row belongs to, for warm starting the same contact in the next step.
-struct RowKey {
-  int kind = 0;   // 0 contact (normal, then two friction rows), 1 hand limit, 2 panel stop
-  int hand = -1;  // 0 left, 1 right, -1 none
-  int a = 0, b = 0, c = 0;  // contact: capsule, panel shape, point; limit: joint, side
-  bool operator==(const RowKey&) const = default;
+// A contact find_contacts found: a hand's capsule against a panel shape, the pair's point.
+struct FoundContact {
+  int capsule = 0;
+  int shape = 0;
+  int point = 0;
+  ContactPoint at;
 };
+// A hand's contacts beyond what the rows can hold (3 each) are never used.
+inline constexpr int kMaxHandContacts = kMaxConstraintRows / 3;
 
 struct SceneData {
   std::array<HandData, 2> hands;
-  std::array<JointVector, 2> q_desired, qd_desired;  // inputs (devices)
+  std::array<JointVector, 2> q_desired, qd_desired;  // inputs (devices): q_d and its rate
   PanelVector panel_q = PanelVector::Zero(), panel_qd = PanelVector::Zero();
 
   // What the last step did.
@@ -85,15 +93,13 @@ struct SceneData {
   double residual = 0.0;         // largest complementarity violation after the solve
   double max_penetration = 0.0;  // m, deepest contact found at the start of the step
 
-  // Workspace, preallocated (kMaxConstraintRows rows).
-  std::array<int, kMaxConstraintRows> row_hand{};
-  std::array<RowKey, kMaxConstraintRows> row_key{};
-  Eigen::Matrix<double, kMaxConstraintRows, kDof, Eigen::RowMajor> hand_jacobian;
-  Eigen::Matrix<double, kDof, kMaxConstraintRows> hand_response;  // (M + D)^-1 J^T
-  Eigen::Matrix<double, kMaxConstraintRows, kPanelCoordinates, Eigen::RowMajor> panel_jacobian;
-  std::array<double, kMaxConstraintRows> bias{};
-  MixedLcp problem;
-  ConstraintVector impulse;
+  // Workspace, preallocated, in the order the stages write it.
+  Velocities velocities;  // free_motion's qd' of (3); integrate's of (5)
+  PanelPose pose;         // the panel's shapes where find_contacts found them
+  std::array<std::array<FoundContact, kMaxHandContacts>, 2> found;
+  std::array<int, 2> found_count{};
+  ConstraintRows constraints;
+  // The last step's rows and impulses, for the warm start.
   std::array<RowKey, kMaxConstraintRows> last_key{};
   std::array<double, kMaxConstraintRows> last_impulse{};
   int last_rows = 0;
@@ -104,6 +110,12 @@ void reset(const SceneModel& model, SceneData& data);
 
 // One step of model.settings.dt. Allocates nothing.
 void step(const SceneModel& model, SceneData& data);
+
+// A communication step of h: h / dt steps (dt must divide h, sdk::whole_substeps), the targets
+// moving on with their rates within it, q_d + tau qd_d, so that a hand keeps up with a glove
+// between two samples. q_desired is left as the caller set it. False, and nothing done, when
+// dt does not divide h. Allocates nothing.
+bool advance(const SceneModel& model, SceneData& data, double h);
 
 // The hands' capsule c of hand h in CCS (after a step or forward_kinematics).
 Capsule hand_capsule(const SceneModel& model, const SceneData& data, int hand, int c);

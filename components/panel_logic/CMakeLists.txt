@@ -4,4 +4,4 @@ target_include_directories(panel_logic_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(panel_logic_model PUBLIC Eigen3::Eigen
                       PRIVATE lifeline_common lifeline_warnings)
 
-lifeline_add_fmu(panel_logic SOURCES fmu.cpp LIBRARIES panel_logic_model)
+lifeline_add_fmu(panel_logic SOURCES fmu.cpp LIBRARIES panel_logic_model world_interface)

@@ -9,16 +9,16 @@
 
 #include "cosmonaut.h"
 #include "earth.h"
-#include "forward_kinematics.h"
 #include "gl.h"
 #include "glove.h"
-#include "hand_parameters.h"
 #include "primitives.h"
 #include "shaders.h"
 #include "station.h"
+#include "world/hand.h"
+#include "world/kinematics.h"
+#include "world/panel.h"
 
 namespace lifeline::stereo_render {
-namespace hd = hand_dynamics;
 
 namespace {
 
@@ -166,8 +166,8 @@ struct StationLods {
 
 // What skins the gloves: the hands' models, this frame's pose, the bind pose and the bones.
 struct GloveSkinning {
-  hd::HandModel hands[2] = {hd::make_hand(hd::Side::left), hd::make_hand(hd::Side::right)};
-  hd::HandData posed[2], bind[2];
+  world::HandModel hands[2] = {world::make_hand(world::Side::left), world::make_hand(world::Side::right)};
+  world::HandKinematics posed[2], bind[2];
   BoneMatrices bones[2];
 };
 
@@ -291,7 +291,7 @@ void upload_gloves(int round, Meshes& meshes, GloveSkinning& gloves) {
   std::vector<SkinnedVertex> skinned;
   std::vector<std::uint32_t> skinned_indices;
   for (int h = 0; h < 2; ++h) {
-    const Glove glove = make_glove(h == 0 ? hd::Side::left : hd::Side::right, round);
+    const Glove glove = make_glove(h == 0 ? world::Side::left : world::Side::right, round);
     meshes.glove[h] = stage(skinned, skinned_indices, glove.mesh);
     gloves.bind[h] = glove.bind;
   }
@@ -390,8 +390,8 @@ struct FramePose {
   Mat3d body_rotation;                    // LCS -> WCS
   Mat4d body;                             // LCS -> render world
   Mat4d chest;                            // CCS -> render world
-  const hd::JointVector* hand_joints[2];  // left, right: q[1..21]
-  hd::PanelPose panel;
+  const world::JointVector* hand_joints[2];  // left, right: q[1..21]
+  world::PanelPose panel;
   Vec3d sun;                      // toward the sun, unit
   Mat4d near_shadow, far_shadow;  // render world -> each map's [0, 1]^3
   std::array<float, 24> plumes;   // each thruster's level, 0..1
@@ -447,7 +447,7 @@ struct ChestShapes {
   const Program& program;
   const Scene& scene;
 
-  void capsule(const hd::Capsule& c, const Vec3f& color) const {
+  void capsule(const world::Capsule& c, const Vec3f& color) const {
     set_tint(program, color);
     const Eigen::Affine3d a = along(c.a.cast<float>(), c.b.cast<float>()).cast<double>();
     Mat4d m = a.matrix();
@@ -461,7 +461,7 @@ struct ChestShapes {
       draw(scene.meshes.unit_sphere, scene.triangles);
     }
   }
-  void box(const hd::Box& b, const Vec3f& color) const {
+  void box(const world::Box& b, const Vec3f& color) const {
     Mat4d m = Mat4d::Identity();
     m.topLeftCorner<3, 3>() = b.rotation * b.half.asDiagonal();
     m.topRightCorner<3, 1>() = b.center;
@@ -483,11 +483,11 @@ FramePose pose_frame(const ViewState& state, const RenderSettings& settings, con
   if (settings.hands)
     for (int h = 0; h < 2; ++h) {
       gloves.posed[h].q = *frame.hand_joints[h];
-      hd::forward_kinematics(gloves.hands[h], gloves.posed[h]);
+      world::forward_kinematics(gloves.hands[h], gloves.posed[h]);
       bone_matrices(gloves.hands[h], gloves.posed[h], gloves.bind[h], gloves.bones[h]);
     }
-  const hd::PanelParameters& panel = hd::safer_hand_controller();
-  frame.panel = hd::panel_pose(panel, hd::panel_coordinates(panel, state.panel));
+  const world::PanelParameters& panel = world::safer_hand_controller();
+  frame.panel = world::panel_pose(panel, world::panel_coordinates(panel, state.panel));
   frame.sun = settings.sun.normalized();
   // The near shadow map: a 3 m box around the body, everything in it, from the sun.
   frame.near_shadow = sun_projection(frame.sun, Vec3d::Zero(), kNearShadowHalf, 20.0);
@@ -537,13 +537,13 @@ void draw_arms(const ChestShapes& shapes) {
 
 // The hand controller at its readings.
 void draw_panel(const ChestShapes& shapes) {
-  const hd::PanelPose& pose = shapes.scene.frame.panel;
-  shapes.box(pose.box[hd::kHousing], Vec3f(0.35, 0.36, 0.38));
-  shapes.capsule(pose.capsule[hd::kPwrLever], Vec3f(0.85, 0.15, 0.1));
-  shapes.capsule(pose.capsule[hd::kModeLever], Vec3f(0.15, 0.35, 0.85));
-  shapes.box(pose.box[hd::kRtrnCap], Vec3f(0.95, 0.8, 0.1));
-  shapes.capsule(pose.capsule[hd::kGrip], Vec3f(0.12, 0.12, 0.12));
-  shapes.box(pose.box[hd::kAahCap], Vec3f(0.1, 0.8, 0.2));
+  const world::PanelPose& pose = shapes.scene.frame.panel;
+  shapes.box(pose.box[world::kHousing], Vec3f(0.35, 0.36, 0.38));
+  shapes.capsule(pose.capsule[world::kPwrLever], Vec3f(0.85, 0.15, 0.1));
+  shapes.capsule(pose.capsule[world::kModeLever], Vec3f(0.15, 0.35, 0.85));
+  shapes.box(pose.box[world::kRtrnCap], Vec3f(0.95, 0.8, 0.1));
+  shapes.capsule(pose.capsule[world::kGrip], Vec3f(0.12, 0.12, 0.12));
+  shapes.box(pose.box[world::kAahCap], Vec3f(0.1, 0.8, 0.2));
   set_tint(shapes.program, Vec3f(1, 1, 1));
 }
 

@@ -13,41 +13,41 @@
 #include <functional>
 #include <string>
 
-#include "forward_kinematics.h"
-#include "hand_parameters.h"
-#include "panel.h"
 #include "scene.h"
 #include "script.h"
-#include "thrown.h"
+#include "world/hand.h"
+#include "world/kinematics.h"
+#include "world/panel.h"
 
 namespace dv = lifeline::devices;
 namespace hd = lifeline::hand_dynamics;
-using hd::JointVector;
-using hd::Vec3;
+namespace world = lifeline::world;
+using world::JointVector;
+using world::Vec3;
 
 namespace {
 
-// The hand at q by forward kinematics alone, independent of the solver's own bookkeeping.
-hd::HandData posed_at(const hd::HandModel& model, const JointVector& q) {
-  hd::HandData d;
+constexpr int kIndex = 1;
+
+// The index fingertip by forward kinematics alone, independent of the solver's own bookkeeping.
+Vec3 index_tip(const world::HandModel& model, const JointVector& q) {
+  world::HandKinematics d;
   d.q = q;
-  hd::forward_kinematics(model, d);
-  return d;
+  world::forward_kinematics(model, d);
+  const int distal = world::finger_body(kIndex, 2);
+  return world::body_point(d, distal,
+                           Vec3(world::eva_glove_hand().fingers[1].phalanges[2].length, 0, 0));
 }
 
-constexpr int kIndex = 1;  // the finger the IK tests aim
-
-Vec3 index_tip(const hd::HandModel& model, const JointVector& q) {
-  const double length = hd::eva_glove_hand().fingers[1].phalanges[2].length;
-  return hd::body_point(posed_at(model, q), hd::finger_body(kIndex, 2), Vec3(length, 0, 0));
+Vec3 index_direction(const world::HandModel& model, const JointVector& q) {
+  world::HandKinematics d;
+  d.q = q;
+  world::forward_kinematics(model, d);
+  return world::body_rotation(d, world::finger_body(kIndex, 2)).col(0);
 }
 
-Vec3 index_direction(const hd::HandModel& model, const JointVector& q) {
-  return hd::body_rotation(posed_at(model, q), hd::finger_body(kIndex, 2)).col(0);
-}
-
-void expect_within_limits(const hd::HandModel& model, const JointVector& q) {
-  for (int i = 0; i < hd::kDof; ++i) {
+void expect_within_limits(const world::HandModel& model, const JointVector& q) {
+  for (int i = 0; i < world::kDof; ++i) {
     EXPECT_GE(q[i], model.body(i).lower_limit) << model.body(i).name;
     EXPECT_LE(q[i], model.body(i).upper_limit) << model.body(i).name;
   }
@@ -56,11 +56,11 @@ void expect_within_limits(const hd::HandModel& model, const JointVector& q) {
 // ---- Inverse kinematics ------------------------------------------------------------------
 
 TEST(GestureIk, PutsTheFingertipOnTargetPointingAlongTheApproach) {
-  const hd::HandModel model = hd::make_hand(hd::Side::right);
+  const world::HandModel model = world::make_hand(world::Side::right);
   JointVector posture = JointVector::Zero();
   posture[5] = -1.5708;
-  for (int i = hd::kBaseDof; i < hd::kDof; ++i) posture[i] = 0.3;
-  const JointVector start = hd::neutral_pose(hd::Side::right);
+  for (int i = world::kBaseDof; i < world::kDof; ++i) posture[i] = 0.3;
+  const JointVector start = world::neutral_pose(world::Side::right);
   struct Case {
     Vec3 tip, direction;
   };
@@ -82,17 +82,19 @@ TEST(GestureIk, PutsTheFingertipOnTargetPointingAlongTheApproach) {
 
 // A posture outside the finger joints' limits is clamped, and the goals are still met.
 TEST(GestureIk, KeepsTheFingersWithinTheirLimits) {
-  const hd::HandModel model = hd::make_hand(hd::Side::left);
+  const world::HandModel model = world::make_hand(world::Side::left);
   JointVector posture = JointVector::Zero();
-  for (int i = hd::kBaseDof; i < hd::kDof; ++i) posture[i] = i % 2 == 0 ? 3.0 : -3.0;
+  for (int i = world::kBaseDof; i < world::kDof; ++i) posture[i] = i % 2 == 0 ? 3.0 : -3.0;
   const Vec3 tip(0.28, -0.1, 0.12);
   const auto goals = dv::fingertip_goals(kIndex, tip, Vec3::UnitZ());
-  const dv::IkResult r = dv::solve_ik(model, goals, posture, hd::neutral_pose(hd::Side::left));
+  const dv::IkResult r =
+      dv::solve_ik(model, goals, posture, world::neutral_pose(world::Side::left));
   EXPECT_TRUE(r.converged);
   EXPECT_LT((index_tip(model, r.q) - tip).norm(), 1e-3);
   expect_within_limits(model, r.q);
   // Deterministic: the same question, the same answer.
-  const dv::IkResult again = dv::solve_ik(model, goals, posture, hd::neutral_pose(hd::Side::left));
+  const dv::IkResult again =
+      dv::solve_ik(model, goals, posture, world::neutral_pose(world::Side::left));
   EXPECT_EQ(again.q, r.q);
 }
 
@@ -141,8 +143,12 @@ TEST(GestureScript, TargetsAreSmooth) {
 }
 
 std::string error_of(const std::string& text) {
-  return lifeline::testing::message_of<dv::ScriptError>([&] { dv::parse_script(text, "g.txt"); },
-                                                        "parsed");
+  try {
+    dv::parse_script(text, "g.txt");
+  } catch (const dv::ScriptError& e) {
+    return e.what();
+  }
+  return "parsed";
 }
 
 TEST(GestureScript, ErrorsNameTheLine) {
@@ -201,23 +207,23 @@ TEST(GestureScript, DurationsAreAsDocumented) {
 // The readings of a run, step by step.
 struct Played {
   std::vector<double> t;
-  std::vector<hd::PanelReadings> readings;
+  std::vector<world::PanelReadings> readings;
   double deepest = 0;
 
   // The extremes of a reading over [from, to).
-  double max(double hd::PanelReadings::*r, double from, double to) const {
+  double max(double world::PanelReadings::*r, double from, double to) const {
     double m = -1e9;
     for (std::size_t i = 0; i < t.size(); ++i)
       if (t[i] >= from && t[i] < to) m = std::max(m, readings[i].*r);
     return m;
   }
-  double min(double hd::PanelReadings::*r, double from, double to) const {
+  double min(double world::PanelReadings::*r, double from, double to) const {
     double m = 1e9;
     for (std::size_t i = 0; i < t.size(); ++i)
       if (t[i] >= from && t[i] < to) m = std::min(m, readings[i].*r);
     return m;
   }
-  const hd::PanelReadings& at(double time) const {
+  const world::PanelReadings& at(double time) const {
     const auto i = static_cast<std::size_t>(std::lround(time / 1e-3)) - 1;
     return readings[std::min(i, readings.size() - 1)];
   }
@@ -233,7 +239,7 @@ Played play(const std::string& text, double seconds, const Observer& observe = n
   const auto targets = [&](double time) {
     const dv::HandTargets h = dv::evaluate_hands(script, time);
     for (int s = 0; s < 2; ++s)
-      for (int k = 0; k < hd::kDof; ++k) {
+      for (int k = 0; k < world::kDof; ++k) {
         data.q_desired[s][k] = h.qd[s][k];
         data.qd_desired[s][k] = h.qd_dot[s][k];
       }
@@ -247,14 +253,14 @@ Played play(const std::string& text, double seconds, const Observer& observe = n
     targets(time);
     hd::step(model, data);
     run.t.push_back(time);
-    run.readings.push_back(hd::panel_readings(model.panel, data.panel_q));
+    run.readings.push_back(world::panel_readings(model.panel, data.panel_q));
     run.deepest = std::max(run.deepest, data.max_penetration);
     if (observe) observe(time, model, data);
   }
   return run;
 }
 
-using R = hd::PanelReadings;
+using R = world::PanelReadings;
 constexpr double R::*kAll[] = {&R::pwr_switch, &R::mode_switch, &R::rtrn_button, &R::aah_button,
                                &R::joy_x,      &R::joy_y,       &R::joy_z,       &R::joy_rot};
 constexpr const char* kNames[] = {"pwr",   "mode",  "rtrn",  "aah",
@@ -267,78 +273,79 @@ void report(const char* what, const Played& run) {
   std::printf("\n");
 }
 
-// The script played for `seconds`, its readings' ranges printed as `what`.
-Played play_reported(const std::string& what, const std::string& text, double seconds) {
-  Played run = play(text, seconds);
-  report(what.c_str(), run);
-  return run;
-}
-
-constexpr double kMaxPenetration = 0.0015;  // m
-
-// Every reading but `targets` stays under the panel logic's 0.5 throughout, and the glove
-// never sinks into the panel deeper than kMaxPenetration.
-void expect_only_targets_moved(const Played& run, std::initializer_list<double R::*> targets) {
+// Every reading but `targets` stays under the panel logic's 0.5 throughout.
+void expect_untouched(const Played& run, std::initializer_list<double R::*> targets) {
   for (int i = 0; i < 8; ++i) {
     if (std::find(targets.begin(), targets.end(), kAll[i]) != targets.end()) continue;
     EXPECT_LT(run.max(kAll[i], 0, 1e9), 0.5) << kNames[i];
     EXPECT_GT(run.min(kAll[i], 0, 1e9), -0.5) << kNames[i];
   }
+}
+
+constexpr double kMaxPenetration = 0.0015;  // m
+
+TEST(GesturesOnThePanel, FlipPwrOnStaysOn) {
+  const Played run = play("0.2 right flip pwr_switch on\n", 2.5);
+  report("flip pwr on", run);
+  EXPECT_GE(run.at(1.8).pwr_switch, 0.5);
+  EXPECT_GE(run.min(&R::pwr_switch, 1.8, 2.5), 0.95);  // the hand gone, the detent holds
+  expect_untouched(run, {&R::pwr_switch});
   EXPECT_LT(run.deepest, kMaxPenetration);
 }
 
-TEST(GesturesOnThePanel, FlipPwrOnStaysOn) {
-  const Played run = play_reported("flip pwr on", "0.2 right flip pwr_switch on\n", 2.5);
-  EXPECT_GE(run.at(1.8).pwr_switch, 0.5);
-  EXPECT_GE(run.min(&R::pwr_switch, 1.8, 2.5), 0.95);  // the hand gone, the detent holds
-  expect_only_targets_moved(run, {&R::pwr_switch});
-}
-
 TEST(GesturesOnThePanel, FlipModeOnStaysOn) {
-  const Played run = play_reported("flip mode on", "0.2 right flip mode_switch on\n", 2.5);
+  const Played run = play("0.2 right flip mode_switch on\n", 2.5);
+  report("flip mode on", run);
   EXPECT_GE(run.min(&R::mode_switch, 1.8, 2.5), 0.95);
-  expect_only_targets_moved(run, {&R::mode_switch});
+  expect_untouched(run, {&R::mode_switch});
+  EXPECT_LT(run.deepest, kMaxPenetration);
 }
 
 TEST(GesturesOnThePanel, FlipOnThenOff) {
-  const Played run = play_reported(
-      "flip pwr on/off", "0.2 right flip pwr_switch on\n2.0 right flip pwr_switch off\n", 4.0);
+  const Played run = play("0.2 right flip pwr_switch on\n2.0 right flip pwr_switch off\n", 4.0);
+  report("flip pwr on/off", run);
   EXPECT_GE(run.min(&R::pwr_switch, 1.8, 2.8), 0.95);
   EXPECT_LE(run.max(&R::pwr_switch, 3.6, 4.0), 0.05);
-  expect_only_targets_moved(run, {&R::pwr_switch});
+  expect_untouched(run, {&R::pwr_switch});
+  EXPECT_LT(run.deepest, kMaxPenetration);
 }
 
 TEST(GesturesOnThePanel, PressRtrn) {
   // Reach 0.2-1.0, in 1.0-1.3, hold 1.3-1.6, out 1.6-1.9.
-  const Played run = play_reported("press rtrn", "0.2 right press rtrn_button for 0.3\n", 2.5);
+  const Played run = play("0.2 right press rtrn_button for 0.3\n", 2.5);
+  report("press rtrn", run);
   EXPECT_GT(run.min(&R::rtrn_button, 1.3, 1.6), 0.5);
   EXPECT_LT(run.max(&R::rtrn_button, 2.0, 2.5), 0.05);
-  expect_only_targets_moved(run, {&R::rtrn_button});
+  expect_untouched(run, {&R::rtrn_button});
+  EXPECT_LT(run.deepest, kMaxPenetration);
 }
 
 TEST(GesturesOnThePanel, PressAah) {
-  const Played run = play_reported("press aah", "0.2 right press aah_button for 0.3\n", 2.5);
+  const Played run = play("0.2 right press aah_button for 0.3\n", 2.5);
+  report("press aah", run);
   EXPECT_GT(run.min(&R::aah_button, 1.3, 1.6), 0.5);
   EXPECT_LT(run.max(&R::aah_button, 2.0, 2.5), 0.05);
   // The grip the cap sits on tilts under the press (joy.z); it is the panel's spring, not the
   // gesture's aim, and it springs back.
-  expect_only_targets_moved(run, {&R::aah_button, &R::joy_z});
+  expect_untouched(run, {&R::aah_button, &R::joy_z});
   EXPECT_NEAR(run.at(2.5).joy_z, 0.0, 0.05);
+  EXPECT_LT(run.deepest, kMaxPenetration);
 }
 
 // SAFER's hand controller has the joystick for the right hand and the switches for the left:
 // the left hand flips PWR and MODE and presses RTRN, each staying set (or springing back) once
 // the hand is gone, and nothing else moves.
 TEST(GesturesOnThePanel, LeftHandWorksTheSwitchesAndRtrn) {
-  const Played run = play_reported(
-      "left hand",
+  const Played run = play(
       "0.2 left flip pwr_switch on\n2.0 left flip mode_switch on\n4.0 left press rtrn_button\n",
       6.5);
+  report("left hand", run);
   EXPECT_GE(run.min(&R::pwr_switch, 1.8, 6.5), 0.95);
   EXPECT_GE(run.min(&R::mode_switch, 3.6, 6.5), 0.95);
   EXPECT_GT(run.min(&R::rtrn_button, 5.1, 5.4), 0.5);
   EXPECT_LT(run.max(&R::rtrn_button, 5.9, 6.5), 0.05);
-  expect_only_targets_moved(run, {&R::pwr_switch, &R::mode_switch, &R::rtrn_button});
+  expect_untouched(run, {&R::pwr_switch, &R::mode_switch, &R::rtrn_button});
+  EXPECT_LT(run.deepest, kMaxPenetration);
 }
 
 struct Deflection {
@@ -358,32 +365,36 @@ TEST_P(GraspAndDeflect, TakesTheAxisOverAndReturns) {
   const std::string text = "0.2 right grasp joystick\n1.6 right deflect " + std::string(d.axis) +
                            " " + std::to_string(d.value) + "\n2.4 right deflect " + d.axis +
                            " 0\n3.0 right release\n";
-  const Played run =
-      play_reported(std::string("deflect ") + d.axis + (d.value > 0 ? " +" : " -"), text, 4.8);
+  const Played run = play(text, 4.8);
+  report((std::string("deflect ") + d.axis + (d.value > 0 ? " +" : " -")).c_str(), run);
   if (d.value > 0)
     EXPECT_GT(run.min(d.reading, 2.1, 2.4), 0.75);
   else
     EXPECT_LT(run.max(d.reading, 2.1, 2.4), -0.75);
   EXPECT_NEAR(run.at(4.8).*d.reading, 0.0, 0.05);
-  expect_only_targets_moved(run, {d.reading});
+  expect_untouched(run, {d.reading});
+  EXPECT_LT(run.deepest, kMaxPenetration);
 }
 
 // The squeeze is a force: held at rest, the thumb's and the little finger's tips each press
 // the grip with about kGripForce (the normal impulses of the contact rows, per step), and
 // with nearly the same force, which is why closing the hand leaves the grip where it is.
 TEST(GraspAndHold, SqueezesWithEqualForcesOfTheSetSize) {
-  const int thumb = 2 + hd::kPhalangesPerFinger * 0 + 2;   // the distal capsules (scene.h)
-  const int little = 2 + hd::kPhalangesPerFinger * 4 + 2;  //   of thumb and little finger
+  const int thumb = 2 + world::kPhalangesPerFinger * 0 + 2;   // the distal capsules (world/hand.h)
+  const int little = 2 + world::kPhalangesPerFinger * 4 + 2;  //   of thumb and little finger
   double force[2] = {0, 0};
   int samples = 0;
   play("0.2 right grasp joystick\n", 2.5,
        [&](double time, const hd::SceneModel& model, const hd::SceneData& data) {
          if (time <= 2.0) return;  // the grasp ends at 1.6 s; held still from 2.0 s
          for (int r = 0; r < data.rows; ++r) {
-           const hd::RowKey& key = data.row_key[r];
-           if (key.kind != 0 || key.hand != 1 || key.b != hd::kGrip || key.c >= 100) continue;
-           if (key.a == thumb) force[0] += data.impulse[r] / model.settings.dt;
-           if (key.a == little) force[1] += data.impulse[r] / model.settings.dt;
+           const hd::RowKey& key = data.constraints.key[r];
+           if (key.kind != hd::ConstraintKind::contact_normal || key.hand != 1 ||
+               key.b != world::kGrip)
+             continue;
+           const double impulse = data.constraints.impulse[r];
+           if (key.a == thumb) force[0] += impulse / model.settings.dt;
+           if (key.a == little) force[1] += impulse / model.settings.dt;
          }
          ++samples;
        });
@@ -422,7 +433,8 @@ TEST_P(PushJoystick, TakesTheAxisOverForTheHoldAndReturns) {
   const PushCase& c = GetParam();
   const std::string text =
       "0.2 right push joystick " + std::string(c.axis) + " " + c.sign + " for 1.0\n";
-  const Played run = play_reported(std::string("push ") + c.axis + " " + c.sign, text, 3.4);
+  const Played run = play(text, 3.4);
+  report((std::string("push ") + c.axis + " " + c.sign).c_str(), run);
   std::printf("  held 1.3-2.3 s: [%.2f, %.2f], at 2.9 s %.3f, at 3.4 s %.3f\n",
               run.min(c.reading, 1.3, 2.3), run.max(c.reading, 1.3, 2.3), run.at(2.9).*c.reading,
               run.at(3.4).*c.reading);
@@ -431,7 +443,8 @@ TEST_P(PushJoystick, TakesTheAxisOverForTheHoldAndReturns) {
   EXPECT_GT(sign > 0 ? run.min(c.reading, 1.35, 2.3) : -run.max(c.reading, 1.35, 2.3), 0.9);
   EXPECT_LT(std::abs(run.at(3.4).*c.reading), 0.05);
   EXPECT_LT(std::max(run.max(c.reading, 2.9, 3.4), -run.min(c.reading, 2.9, 3.4)), 0.2);
-  expect_only_targets_moved(run, {c.reading});
+  expect_untouched(run, {c.reading});
+  EXPECT_LT(run.deepest, kMaxPenetration);
 }
 
 INSTANTIATE_TEST_SUITE_P(Axes, PushJoystick,

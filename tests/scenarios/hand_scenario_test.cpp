@@ -10,7 +10,6 @@
 #include <vector>
 
 #include "drill.h"
-#include "forward_kinematics.h"
 #include "scenario.h"
 #include "scene.h"
 #include "scratch_dir.h"

@@ -1,4 +1,4 @@
-#include "hand_model.h"
+#include "world/hand_model.h"
 
 #include <cmath>
 #include <stdexcept>
@@ -8,7 +8,7 @@
 
 #include "number_text.h"
 
-namespace lifeline::hand_dynamics {
+namespace lifeline::world {
 namespace {
 
 // Slack for quantities that are exact in the table but pass through a few roundings (a unit
@@ -89,4 +89,4 @@ SpatialTransform joint_transform(const Body& body, double q) {
   return x;
 }
 
-}  // namespace lifeline::hand_dynamics
+}  // namespace lifeline::world
