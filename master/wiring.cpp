@@ -89,95 +89,96 @@ std::filesystem::path builtin_fmu_dir() {
   return std::filesystem::path(buf).parent_path().parent_path() / "fmus";
 }
 
-Plan plan_scenario(const Scenario& scenario, const std::filesystem::path& fmu_dir) {
-  Plan plan;
+namespace {
+
+// Each component loads its own copy of its FMU (so FMUs that can be instantiated only once per
+// process still work side by side); its parameters must be parameters of that FMU.
+ComponentPlan plan_component(const ComponentSpec& spec, const std::filesystem::path& fmu_dir) {
+  ComponentPlan c;
+  c.name = spec.name;
+  c.rate = spec.rate;
+  c.fmu_file = spec.fmu_path.empty() ? fmu_dir / (spec.fmu + ".fmu") : spec.fmu_path;
+  if (!std::filesystem::exists(c.fmu_file))
+    throw ScenarioError(spec.fmu_mark, "components." + spec.name + ".fmu",
+                        spec.fmu_path.empty()
+                            ? "'" + spec.fmu + "' is not a component built by the project (" +
+                                  c.fmu_file.string() + " does not exist; built: run the build)"
+                            : "no such FMU file " + c.fmu_file.string());
+  try {
+    c.fmu = Fmu::load(c.fmu_file);
+  } catch (const ImportError& e) {
+    throw ScenarioError(spec.fmu_mark, "components." + spec.name + ".fmu", e.what());
+  }
+  for (const auto& p : spec.parameters) {
+    const std::string field = "components." + spec.name + ".parameters." + p.name;
+    const ScalarVariable* v = c.fmu->description().find(p.name);
+    if (!v)
+      throw ScenarioError(
+          p.mark, field,
+          "component " + describe_component(c) + " has no variable '" + p.name + "'");
+    if (v->causality != Causality::parameter)
+      throw ScenarioError(
+          p.mark, field,
+          "'" + p.name + "' is " + std::string(to_string(v->causality)) + ", not a parameter");
+    c.parameters.push_back({v, p.text, p.mark});
+  }
+  return c;
+}
+
+// One connection, expanded member by member; each pair checked end to end.
+void plan_connection(Plan& plan, const Connection& conn) {
+  const int a = component_index(plan, conn.from, "connections.from");
+  const int b = component_index(plan, conn.to, "connections.to");
+  auto from = resolve(plan.components[a], conn.from, "connections.from");
+  auto to = resolve(plan.components[b], conn.to, "connections.to");
+  std::vector<std::pair<const ScalarVariable*, const ScalarVariable*>> pairs;
+  if (from.size() == 1 && to.size() == 1) {
+    pairs.emplace_back(from[0], to[0]);
+  } else {
+    // Structured prefixes: pair members by the part after the prefix.
+    for (const ScalarVariable* f : from) {
+      const std::string suffix = f->name.substr(conn.from.variable.size());
+      const ScalarVariable* t =
+          plan.components[b].fmu->description().find(conn.to.variable + suffix);
+      if (!t)
+        throw ScenarioError(conn.to.mark, "connections.to",
+                            conn.from.str() + suffix + " has no counterpart: component " +
+                                describe_component(plan.components[b]) + " has no variable '" +
+                                conn.to.variable + suffix + "'");
+      pairs.emplace_back(f, t);
+    }
+  }
+  for (auto [f, t] : pairs) {
+    const std::string ends =
+        plan.components[a].name + "." + f->name + " -> " + plan.components[b].name + "." + t->name;
+    if (f->causality != Causality::output)
+      throw ScenarioError(conn.from.mark, "connections.from",
+                          ends + ": " + plan.components[a].name + "." + f->name + " is " +
+                              std::string(to_string(f->causality)) +
+                              "; a connection starts at an output");
+    if (t->causality != Causality::input)
+      throw ScenarioError(conn.to.mark, "connections.to",
+                          ends + ": " + plan.components[b].name + "." + t->name + " is " +
+                              std::string(to_string(t->causality)) +
+                              "; a connection ends at an input");
+    if (f->type != t->type)
+      throw ScenarioError(conn.to.mark, "connections.to",
+                          ends + ": type mismatch (" + std::string(to_string(f->type)) + " -> " +
+                              std::string(to_string(t->type)) + ")");
+    if (f->type == VarType::string)
+      throw ScenarioError(conn.to.mark, "connections.to",
+                          ends + ": String connections are not supported");
+    if (!f->unit.empty() && !t->unit.empty() && f->unit != t->unit)
+      throw ScenarioError(
+          conn.to.mark, "connections.to",
+          ends + ": unit mismatch (" + unit_text(*f) + " -> " + unit_text(*t) + ")");
+    plan.links.push_back({{a, f}, {b, t}, conn.to.mark});
+  }
+}
+
+void check_each_input_fed_once(const Plan& plan) {
   const auto names = [&] { return plan.names(); };
-
-  // Components: load each FMU once per component (each instance gets its own copy, so
-  // FMUs that can be instantiated only once per process still work side by side).
-  for (const auto& spec : scenario.components) {
-    ComponentPlan c;
-    c.name = spec.name;
-    c.rate = spec.rate;
-    c.fmu_file = spec.fmu_path.empty() ? fmu_dir / (spec.fmu + ".fmu") : spec.fmu_path;
-    if (!std::filesystem::exists(c.fmu_file))
-      throw ScenarioError(spec.fmu_mark, "components." + spec.name + ".fmu",
-                          spec.fmu_path.empty()
-                              ? "'" + spec.fmu + "' is not a component built by the project (" +
-                                    c.fmu_file.string() + " does not exist; built: run the build)"
-                              : "no such FMU file " + c.fmu_file.string());
-    try {
-      c.fmu = Fmu::load(c.fmu_file);
-    } catch (const ImportError& e) {
-      throw ScenarioError(spec.fmu_mark, "components." + spec.name + ".fmu", e.what());
-    }
-    for (const auto& p : spec.parameters) {
-      const std::string field = "components." + spec.name + ".parameters." + p.name;
-      const ScalarVariable* v = c.fmu->description().find(p.name);
-      if (!v)
-        throw ScenarioError(
-            p.mark, field,
-            "component " + describe_component(c) + " has no variable '" + p.name + "'");
-      if (v->causality != Causality::parameter)
-        throw ScenarioError(
-            p.mark, field,
-            "'" + p.name + "' is " + std::string(to_string(v->causality)) + ", not a parameter");
-      c.parameters.push_back({v, p.text, p.mark});
-    }
-    plan.components.push_back(std::move(c));
-  }
-
-  // Connections, expanded member by member; checked end to end.
   std::map<std::pair<int, fmi2ValueReference>, const Link*> fed;
-  for (const auto& conn : scenario.connections) {
-    const int a = component_index(plan, conn.from, "connections.from");
-    const int b = component_index(plan, conn.to, "connections.to");
-    auto from = resolve(plan.components[a], conn.from, "connections.from");
-    auto to = resolve(plan.components[b], conn.to, "connections.to");
-    std::vector<std::pair<const ScalarVariable*, const ScalarVariable*>> pairs;
-    if (from.size() == 1 && to.size() == 1) {
-      pairs.emplace_back(from[0], to[0]);
-    } else {
-      // Structured prefixes: pair members by the part after the prefix.
-      for (const ScalarVariable* f : from) {
-        const std::string suffix = f->name.substr(conn.from.variable.size());
-        const ScalarVariable* t =
-            plan.components[b].fmu->description().find(conn.to.variable + suffix);
-        if (!t)
-          throw ScenarioError(conn.to.mark, "connections.to",
-                              conn.from.str() + suffix + " has no counterpart: component " +
-                                  describe_component(plan.components[b]) + " has no variable '" +
-                                  conn.to.variable + suffix + "'");
-        pairs.emplace_back(f, t);
-      }
-    }
-    for (auto [f, t] : pairs) {
-      const std::string ends = plan.components[a].name + "." + f->name + " -> " +
-                               plan.components[b].name + "." + t->name;
-      if (f->causality != Causality::output)
-        throw ScenarioError(conn.from.mark, "connections.from",
-                            ends + ": " + plan.components[a].name + "." + f->name + " is " +
-                                std::string(to_string(f->causality)) +
-                                "; a connection starts at an output");
-      if (t->causality != Causality::input)
-        throw ScenarioError(conn.to.mark, "connections.to",
-                            ends + ": " + plan.components[b].name + "." + t->name + " is " +
-                                std::string(to_string(t->causality)) +
-                                "; a connection ends at an input");
-      if (f->type != t->type)
-        throw ScenarioError(conn.to.mark, "connections.to",
-                            ends + ": type mismatch (" + std::string(to_string(f->type)) + " -> " +
-                                std::string(to_string(t->type)) + ")");
-      if (f->type == VarType::string)
-        throw ScenarioError(conn.to.mark, "connections.to",
-                            ends + ": String connections are not supported");
-      if (!f->unit.empty() && !t->unit.empty() && f->unit != t->unit)
-        throw ScenarioError(
-            conn.to.mark, "connections.to",
-            ends + ": unit mismatch (" + unit_text(*f) + " -> " + unit_text(*t) + ")");
-      plan.links.push_back({{a, f}, {b, t}, conn.to.mark});
-    }
-  }
   for (const auto& link : plan.links) {
     auto key = std::make_pair(link.to.component, link.to.variable->vr);
     if (auto it = fed.find(key); it != fed.end())
@@ -187,8 +188,10 @@ Plan plan_scenario(const Scenario& scenario, const std::filesystem::path& fmu_di
                               ") and by " + link.from.str(names()));
     fed[key] = &link;
   }
+}
 
-  // Recorded columns: every output by default.
+// Recorded columns: every output by default.
+void plan_recorded(Plan& plan, const Scenario& scenario) {
   if (scenario.record.all_outputs) {
     for (size_t i = 0; i < plan.components.size(); ++i)
       for (const auto& v : plan.components[i].fmu->description().variables)
@@ -205,7 +208,9 @@ Plan plan_scenario(const Scenario& scenario, const std::filesystem::path& fmu_di
       }
     }
   }
+}
 
+void plan_metrics(Plan& plan, const Scenario& scenario) {
   for (const auto& m : scenario.metrics) {
     MetricPlan mp{&m, {}};
     for (const auto& e : m.of) {
@@ -224,32 +229,44 @@ Plan plan_scenario(const Scenario& scenario, const std::filesystem::path& fmu_di
                               std::to_string(mp.of.size()) + " variables");
     plan.metrics.push_back(std::move(mp));
   }
+}
 
-  if (scenario.drill) {
-    const Drill& d = *scenario.drill;
-    const ComponentSpec* op = scenario.find_component(d.operator_component);
-    if (!op) throw ScenarioError(d.mark, "drill.operator", "unknown component");
-    int oi = 0;
-    while (plan.components[oi].name != op->name) ++oi;
-    const ModelDescription& md = plan.components[oi].fmu->description();
-    const ScalarVariable* parameter = md.find("drill");
-    if (!parameter || parameter->type != VarType::string ||
-        parameter->causality != Causality::parameter)
-      throw ScenarioError(d.mark, "drill.operator",
-                          "component " + describe_component(plan.components[oi]) +
-                              " has no String parameter 'drill' to play a script");
-    for (const auto& ev : d.script) {
-      // A gesture moves a hand's targets: the operator must have them.
-      const std::string name =
-          ev.action == DrillAction::gesture ? ev.reading + ".qd[1]" : ev.reading;
-      const ScalarVariable* v = md.find(name);
-      if (!v || v->causality != Causality::output || v->type != VarType::real)
-        throw ScenarioError(ev.mark, "drill.script",
-                            "'" + ev.reading + "' is not a Real output of component " +
-                                describe_component(plan.components[oi]));
-    }
+// The operator plays the drill: it needs a String parameter 'drill' and every reading the
+// script touches as a Real output.
+void check_drill(const Plan& plan, const Drill& d, const Scenario& scenario) {
+  const ComponentSpec* op = scenario.find_component(d.operator_component);
+  if (!op) throw ScenarioError(d.mark, "drill.operator", "unknown component");
+  int oi = 0;
+  while (plan.components[oi].name != op->name) ++oi;
+  const ModelDescription& md = plan.components[oi].fmu->description();
+  const ScalarVariable* parameter = md.find("drill");
+  if (!parameter || parameter->type != VarType::string ||
+      parameter->causality != Causality::parameter)
+    throw ScenarioError(d.mark, "drill.operator",
+                        "component " + describe_component(plan.components[oi]) +
+                            " has no String parameter 'drill' to play a script");
+  for (const auto& ev : d.script) {
+    // A gesture moves a hand's targets: the operator must have them.
+    const std::string name = ev.action == DrillAction::gesture ? ev.reading + ".qd[1]" : ev.reading;
+    const ScalarVariable* v = md.find(name);
+    if (!v || v->causality != Causality::output || v->type != VarType::real)
+      throw ScenarioError(ev.mark, "drill.script",
+                          "'" + ev.reading + "' is not a Real output of component " +
+                              describe_component(plan.components[oi]));
   }
+}
 
+}  // namespace
+
+Plan plan_scenario(const Scenario& scenario, const std::filesystem::path& fmu_dir) {
+  Plan plan;
+  for (const auto& spec : scenario.components)
+    plan.components.push_back(plan_component(spec, fmu_dir));
+  for (const auto& conn : scenario.connections) plan_connection(plan, conn);
+  check_each_input_fed_once(plan);
+  plan_recorded(plan, scenario);
+  plan_metrics(plan, scenario);
+  if (scenario.drill) check_drill(plan, *scenario.drill, scenario);
   plan.order = gauss_seidel_order(plan, scenario);
   return plan;
 }
