@@ -163,22 +163,8 @@ std::vector<int> parse_indices(const Reader& r, const pugi::xml_node& n, const c
   return out;
 }
 
-}  // namespace
-
-ModelDescription parse_model_description_text(std::string_view xml,
-                                              const std::string& display_name) {
-  Reader r(xml, display_name);
-  pugi::xml_document doc;
-  auto result = doc.load_buffer(xml.data(), xml.size(), pugi::parse_default, pugi::encoding_auto);
-  if (!result)
-    r.fail_at(result.offset, std::string("not well-formed XML: ") + result.description());
-
-  auto root = doc.document_element();
-  if (std::string_view(root.name()) != "fmiModelDescription")
-    r.fail(root,
-           std::string("the root element is <") + root.name() + ">, not <fmiModelDescription>");
-
-  ModelDescription md;
+// The root's attributes, what <CoSimulation> declares and the <DefaultExperiment>.
+void read_co_simulation(const Reader& r, const pugi::xml_node& root, ModelDescription& md) {
   md.fmi_version = r.required(root, "fmiVersion", "<fmiModelDescription>");
   if (md.fmi_version != "2.0")
     r.fail(root, "fmiVersion is \"" + md.fmi_version + "\": only FMI 2.0 is supported");
@@ -215,13 +201,50 @@ ModelDescription parse_model_description_text(std::string_view xml,
     if (md.step_size && !(*md.step_size > 0))
       r.fail(de, "<DefaultExperiment> stepSize must be positive");
   }
+}
 
-  // Units of declared types, for variables that take theirs from a <SimpleType>.
+// Units of declared types, for variables that take theirs from a <SimpleType>.
+std::unordered_map<std::string, std::string> read_type_units(const pugi::xml_node& root) {
   std::unordered_map<std::string, std::string> type_units;
   for (auto t : root.child("TypeDefinitions").children("SimpleType"))
     if (auto real = t.child("Real"); real && real.attribute("unit"))
       type_units[t.attribute("name").value()] = real.attribute("unit").value();
+  return type_units;
+}
 
+// A variable's type element and what depends on it: variability, initial, start and unit.
+void read_type(const Reader& r, const pugi::xml_node& n, const std::string& what,
+               const std::unordered_map<std::string, std::string>& type_units, ScalarVariable& v) {
+  pugi::xml_node type;
+  for (auto c : n.children()) {
+    const auto t = fmi::parse<VarType>(c.name());
+    if (!t) continue;
+    v.type = *t;
+    type = c;
+    break;
+  }
+  if (!type)
+    r.fail(n, what + " has no type element (Real, Integer, Boolean, String or Enumeration)");
+
+  // Only Real variables can be continuous; the default applies to Real only, so a
+  // non-Real variable without a variability is read as discrete rather than rejected.
+  auto variability = parse_variability(r, n, what);
+  v.variability = variability.value_or(v.type == VarType::real ? Variability::continuous
+                                                               : Variability::discrete);
+  v.initial = parse_initial(r, n, what).value_or(fmi::default_initial(v.causality, v.variability));
+  if (auto s = type.attribute("start")) v.start = s.value();
+  if (v.type == VarType::real) {
+    if (auto u = type.attribute("unit")) {
+      v.unit = u.value();
+    } else if (auto d = type.attribute("declaredType")) {
+      if (auto it = type_units.find(d.value()); it != type_units.end()) v.unit = it->second;
+    }
+  }
+}
+
+void read_model_variables(const Reader& r, const pugi::xml_node& root, std::string_view xml,
+                          ModelDescription& md) {
+  const auto type_units = read_type_units(root);
   auto vars = root.child("ModelVariables");
   if (!vars) r.fail(root, "no <ModelVariables> element");
   std::unordered_map<std::string, const pugi::xml_node> names;
@@ -249,32 +272,7 @@ ModelDescription parse_model_description_text(std::string_view xml,
     v.description = n.attribute("description").value();
     v.causality = parse_causality(r, n, what);
 
-    pugi::xml_node type;
-    for (auto c : n.children()) {
-      const auto t = fmi::parse<VarType>(c.name());
-      if (!t) continue;
-      v.type = *t;
-      type = c;
-      break;
-    }
-    if (!type)
-      r.fail(n, what + " has no type element (Real, Integer, Boolean, String or Enumeration)");
-
-    // Only Real variables can be continuous; the default applies to Real only, so a
-    // non-Real variable without a variability is read as discrete rather than rejected.
-    auto variability = parse_variability(r, n, what);
-    v.variability = variability.value_or(v.type == VarType::real ? Variability::continuous
-                                                                 : Variability::discrete);
-    v.initial =
-        parse_initial(r, n, what).value_or(fmi::default_initial(v.causality, v.variability));
-    if (auto s = type.attribute("start")) v.start = s.value();
-    if (v.type == VarType::real) {
-      if (auto u = type.attribute("unit")) {
-        v.unit = u.value();
-      } else if (auto d = type.attribute("declaredType")) {
-        if (auto it = type_units.find(d.value()); it != type_units.end()) v.unit = it->second;
-      }
-    }
+    read_type(r, n, what, type_units, v);
 
     if (v.causality == Causality::independent) {
       if (++independents > 1) r.fail(n, what + ": a second variable with causality independent");
@@ -291,7 +289,9 @@ ModelDescription parse_model_description_text(std::string_view xml,
     // (OpenModelica numbers each type from 0). Nothing to reject here.
     md.variables.push_back(std::move(v));
   }
+}
 
+void read_model_structure(const Reader& r, const pugi::xml_node& root, ModelDescription& md) {
   auto structure = root.child("ModelStructure");
   if (!structure) r.fail(root, "no <ModelStructure> element");
   const int count = static_cast<int>(md.variables.size());
@@ -321,6 +321,27 @@ ModelDescription parse_model_description_text(std::string_view xml,
       r.fail(structure, "output '" + v.name + "' (index " + std::to_string(v.index) +
                             ") is missing from <ModelStructure><Outputs>");
   }
+}
+
+}  // namespace
+
+ModelDescription parse_model_description_text(std::string_view xml,
+                                              const std::string& display_name) {
+  Reader r(xml, display_name);
+  pugi::xml_document doc;
+  auto result = doc.load_buffer(xml.data(), xml.size(), pugi::parse_default, pugi::encoding_auto);
+  if (!result)
+    r.fail_at(result.offset, std::string("not well-formed XML: ") + result.description());
+
+  auto root = doc.document_element();
+  if (std::string_view(root.name()) != "fmiModelDescription")
+    r.fail(root,
+           std::string("the root element is <") + root.name() + ">, not <fmiModelDescription>");
+
+  ModelDescription md;
+  read_co_simulation(r, root, md);
+  read_model_variables(r, root, xml, md);
+  read_model_structure(r, root, md);
   return md;
 }
 
