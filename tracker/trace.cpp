@@ -152,6 +152,112 @@ Trace Trace::load(const std::string& path, const MappingParameters& m) {
   return parse(text, path, m);
 }
 
+namespace {
+
+// The column set: the one that knows every name, else the one that knows most (whose first
+// stranger is then the unknown column).
+TraceColumns column_set_of(const std::vector<std::string_view>& cells) {
+  const auto& coordinate_names = trace_column_names(TraceColumns::coordinates);
+  const auto& device_names = trace_column_names(TraceColumns::devices);
+  int known_coordinates = 0, known_devices = 0;
+  for (const auto cell : cells) {
+    known_coordinates += index_of(coordinate_names, cell) >= 0;
+    known_devices += index_of(device_names, cell) >= 0;
+  }
+  return known_devices > known_coordinates ? TraceColumns::devices : TraceColumns::coordinates;
+}
+
+// slot_of_cell[i]: where cell i of a row goes in the canonical order; every column once.
+std::array<int, kMaxColumns> slots_of_header(const std::vector<std::string_view>& cells,
+                                             const std::vector<std::string>& names,
+                                             const std::string& source, int header_line) {
+  const int columns = static_cast<int>(names.size());
+  std::array<int, kMaxColumns> slot_of_cell{};
+  std::array<int, kMaxColumns> cell_of_slot{};
+  cell_of_slot.fill(-1);
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    const int slot = index_of(names, cells[i]);
+    if (slot < 0) throw TraceError(source, header_line, "unknown column " + quoted(cells[i]));
+    if (cell_of_slot[slot] >= 0) {
+      throw TraceError(source, header_line,
+                       "duplicate column " + quoted(cells[i]) + " (cells " +
+                           std::to_string(cell_of_slot[slot] + 1) + " and " +
+                           std::to_string(i + 1) + ")");
+    }
+    cell_of_slot[slot] = static_cast<int>(i);
+    slot_of_cell[i] = slot;
+  }
+  if (static_cast<int>(cells.size()) < columns) {
+    const int missing = columns - static_cast<int>(cells.size());
+    for (int slot = 0; slot < columns; ++slot) {
+      if (cell_of_slot[slot] >= 0) continue;
+      throw TraceError(source, header_line,
+                       "missing column " + quoted(names[slot]) +
+                           (missing > 1 ? " (and " + std::to_string(missing - 1) + " more)" : ""));
+    }
+  }
+  return slot_of_cell;
+}
+
+// A data row's cells, as numbers in the canonical order.
+void read_row_numbers(const std::vector<std::string_view>& cells,
+                      const std::vector<std::string>& names,
+                      const std::array<int, kMaxColumns>& slot_of_cell, const std::string& source,
+                      int n, std::array<double, kMaxColumns>& v) {
+  const int columns = static_cast<int>(names.size());
+  for (int i = 0; i < columns; ++i) {
+    const int slot = slot_of_cell[i];
+    switch (parse_number(cells[i], v[slot])) {
+      case Cell::number:
+        break;
+      case Cell::not_a_number:
+        throw TraceError(source, n,
+                         "column " + names[slot] + ": expected a number, got " + quoted(cells[i]));
+      case Cell::not_finite:
+        throw TraceError(
+            source, n,
+            "column " + names[slot] + ": expected a finite number, got " + quoted(cells[i]));
+    }
+  }
+}
+
+OperatorPose pose_from_coordinates(const std::array<double, kMaxColumns>& v) {
+  OperatorPose pose;
+  for (int side = 0; side < 2; ++side) {
+    for (int i = 0; i < kCoordinates; ++i) pose.qd[side][i] = v[1 + side * kCoordinates + i];
+  }
+  for (int i = 0; i < 3; ++i) pose.head[i] = v[1 + 2 * kCoordinates + i];
+  return pose;
+}
+
+// The device readings of a row, mapped to a pose (from the previous one, for continuity).
+OperatorPose pose_from_devices(const std::array<double, kMaxColumns>& v, const MappingParameters& m,
+                               const OperatorPose* previous, const std::string& source, int n) {
+  const auto check_norm = [&](int slot, const char* label) {
+    const double norm = std::sqrt(v[slot] * v[slot] + v[slot + 1] * v[slot + 1] +
+                                  v[slot + 2] * v[slot + 2] + v[slot + 3] * v[slot + 3]);
+    if (std::abs(norm - 1.0) > kQuaternionNormTolerance) {
+      throw TraceError(source, n,
+                       std::string("quaternion ") + label + " has norm " + number_text(norm) +
+                           ", expected 1 (within 0.01)");
+    }
+  };
+  DeviceReadings d;
+  check_norm(kHeadQuaternion, "head.qw..qz");
+  for (int i = 0; i < 4; ++i) d.headset[i] = v[kHeadQuaternion + i];
+  for (int side = 0; side < 2; ++side) {
+    const int base = device_hand_slot(side);
+    check_norm(base + 3, side == 0 ? "left.rot.w..z" : "right.rot.w..z");
+    ControllerPose& c = d.controller[side];
+    for (int i = 0; i < 3; ++i) c.position[i] = v[base + i];
+    for (int i = 0; i < 4; ++i) c.orientation[i] = v[base + 3 + i];
+    for (int j = 0; j < kGloveJoints; ++j) d.flex[side][j] = v[base + 7 + j];
+  }
+  return to_operator_pose(d, m, previous);
+}
+
+}  // namespace
+
 Trace Trace::parse(std::string_view text, std::string_view source_name,
                    const MappingParameters& m) {
   const std::string source(source_name);
@@ -179,45 +285,12 @@ Trace Trace::parse(std::string_view text, std::string_view source_name,
                      "expected a header row naming the columns (time,...), got a data row");
   }
 
-  // The column set: the one that knows every name, else the one that knows most (whose first
-  // stranger is then the unknown column).
-  const auto& coordinate_names = trace_column_names(TraceColumns::coordinates);
-  const auto& device_names = trace_column_names(TraceColumns::devices);
-  int known_coordinates = 0, known_devices = 0;
-  for (const auto cell : cells) {
-    known_coordinates += index_of(coordinate_names, cell) >= 0;
-    known_devices += index_of(device_names, cell) >= 0;
-  }
-  const TraceColumns set =
-      known_devices > known_coordinates ? TraceColumns::devices : TraceColumns::coordinates;
+  const TraceColumns set = column_set_of(cells);
   const auto& names = trace_column_names(set);
   const int columns = static_cast<int>(names.size());
 
-  // slot_of_cell[i]: where cell i of a row goes in the canonical order.
-  std::array<int, kMaxColumns> slot_of_cell{};
-  std::array<int, kMaxColumns> cell_of_slot{};
-  cell_of_slot.fill(-1);
-  for (std::size_t i = 0; i < cells.size(); ++i) {
-    const int slot = index_of(names, cells[i]);
-    if (slot < 0) throw TraceError(source, header_line, "unknown column " + quoted(cells[i]));
-    if (cell_of_slot[slot] >= 0) {
-      throw TraceError(source, header_line,
-                       "duplicate column " + quoted(cells[i]) + " (cells " +
-                           std::to_string(cell_of_slot[slot] + 1) + " and " +
-                           std::to_string(i + 1) + ")");
-    }
-    cell_of_slot[slot] = static_cast<int>(i);
-    slot_of_cell[i] = slot;
-  }
-  if (static_cast<int>(cells.size()) < columns) {
-    const int missing = columns - static_cast<int>(cells.size());
-    for (int slot = 0; slot < columns; ++slot) {
-      if (cell_of_slot[slot] >= 0) continue;
-      throw TraceError(source, header_line,
-                       "missing column " + quoted(names[slot]) +
-                           (missing > 1 ? " (and " + std::to_string(missing - 1) + " more)" : ""));
-    }
-  }
+  const std::array<int, kMaxColumns> slot_of_cell =
+      slots_of_header(cells, names, source, header_line);
 
   Trace trace;
   trace.columns_ = set;
@@ -233,20 +306,7 @@ Trace Trace::parse(std::string_view text, std::string_view source_name,
           source, n,
           "expected " + std::to_string(columns) + " cells, got " + std::to_string(cells.size()));
     }
-    for (int i = 0; i < columns; ++i) {
-      const int slot = slot_of_cell[i];
-      switch (parse_number(cells[i], v[slot])) {
-        case Cell::number:
-          break;
-        case Cell::not_a_number:
-          throw TraceError(
-              source, n, "column " + names[slot] + ": expected a number, got " + quoted(cells[i]));
-        case Cell::not_finite:
-          throw TraceError(
-              source, n,
-              "column " + names[slot] + ": expected a finite number, got " + quoted(cells[i]));
-      }
-    }
+    read_row_numbers(cells, names, slot_of_cell, source, n, v);
     if (!trace.times_.empty() && !(v[0] > trace.times_.back())) {
       throw TraceError(source, n,
                        "column time: " + number_text(v[0]) + " is not after " +
@@ -254,35 +314,11 @@ Trace Trace::parse(std::string_view text, std::string_view source_name,
                            std::to_string(previous_line) + " (times must increase strictly)");
     }
 
-    OperatorPose pose;
-    if (set == TraceColumns::coordinates) {
-      for (int side = 0; side < 2; ++side) {
-        for (int i = 0; i < kCoordinates; ++i) pose.qd[side][i] = v[1 + side * kCoordinates + i];
-      }
-      for (int i = 0; i < 3; ++i) pose.head[i] = v[1 + 2 * kCoordinates + i];
-    } else {
-      const auto check_norm = [&](int slot, const char* label) {
-        const double norm = std::sqrt(v[slot] * v[slot] + v[slot + 1] * v[slot + 1] +
-                                      v[slot + 2] * v[slot + 2] + v[slot + 3] * v[slot + 3]);
-        if (std::abs(norm - 1.0) > kQuaternionNormTolerance) {
-          throw TraceError(source, n,
-                           std::string("quaternion ") + label + " has norm " + number_text(norm) +
-                               ", expected 1 (within 0.01)");
-        }
-      };
-      DeviceReadings d;
-      check_norm(kHeadQuaternion, "head.qw..qz");
-      for (int i = 0; i < 4; ++i) d.headset[i] = v[kHeadQuaternion + i];
-      for (int side = 0; side < 2; ++side) {
-        const int base = device_hand_slot(side);
-        check_norm(base + 3, side == 0 ? "left.rot.w..z" : "right.rot.w..z");
-        ControllerPose& c = d.controller[side];
-        for (int i = 0; i < 3; ++i) c.position[i] = v[base + i];
-        for (int i = 0; i < 4; ++i) c.orientation[i] = v[base + 3 + i];
-        for (int j = 0; j < kGloveJoints; ++j) d.flex[side][j] = v[base + 7 + j];
-      }
-      pose = to_operator_pose(d, m, trace.poses_.empty() ? nullptr : &trace.poses_.back());
-    }
+    const OperatorPose pose =
+        set == TraceColumns::coordinates
+            ? pose_from_coordinates(v)
+            : pose_from_devices(v, m, trace.poses_.empty() ? nullptr : &trace.poses_.back(), source,
+                                n);
     trace.times_.push_back(v[0]);
     trace.poses_.push_back(pose);
     previous_line = n;
