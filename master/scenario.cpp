@@ -298,6 +298,12 @@ class Loader {
   void read_connections(const Value& v);
   void read_record(const Value& v);
   void read_drill(const Value& v);
+  DrillEvent read_drill_event(const Value& item) const;
+  void read_gesture(const Fields& e, const Value& item, const Value& hand, DrillEvent& event) const;
+  const Value& drill_action(const Fields& e, const Value& item, DrillEvent& event) const;
+  void read_set(const Fields& e, DrillEvent& event) const;
+  void read_press(const Fields& e, DrillEvent& event) const;
+  void read_move(const Fields& e, const Value& action, bool coordinate, DrillEvent& event) const;
   void read_metrics(const Value& v);
   void read_pass(const Value& v);
   void read_compare(const Value& v);
@@ -651,111 +657,135 @@ void Loader::read_drill(const Value& v) {
 
   const Value& script = f.require("script");
   if (present(&script)) {
-    for (const Value& item : items(script, "a list of events")) {
-      const Fields e(*this, item,
-                     {"at", "set", "to", "press", "for", "move", "over", "left", "right"});
-      DrillEvent event;
-      event.mark = item.key_mark;
-      const Value& at = e.require("at");
-      event.at = number(at, "a number of seconds");
-      if (event.at < 0) fail(at.mark, at.field, "must be >= 0 s, got " + at.node.Scalar());
-
-      // A gesture: {at: T, right: "flip pwr_switch on"}, checked with the whole script below.
-      const Value* hand = e.get("right") ? e.get("right") : e.get("left");
-      if (hand != nullptr) {
-        for (const char* other : {"set", "press", "move", "to", "for", "over",
-                                  e.get("right") && e.get("left") ? "left" : ""})
-          if (const Value* extra = *other ? e.get(other) : nullptr)
-            fail(extra->key_mark, item.field,
-                 std::string("a gesture ('left' or 'right') takes no '") + other + "'");
-        event.action = DrillAction::gesture;
-        event.reading = e.get("right") ? "right" : "left";
-        event.gesture = text(*hand, "a gesture (reach, press, flip, grasp, deflect, release)");
-        event.mark = hand->mark;
-        drill.script.push_back(std::move(event));
-        continue;
-      }
-      // Exactly one action; with two, the one written second is pointed at.
-      const Value* action = nullptr;
-      std::string first;
-      const std::string one_of =
-          "expected exactly one of 'set' (with 'to'), 'press' (with 'for'), 'move' (with 'to', "
-          "optional 'over') or a gesture ('left' or 'right')";
-      for (const auto& [key, kind] :
-           {std::pair{"set", DrillAction::set}, std::pair{"press", DrillAction::press},
-            std::pair{"move", DrillAction::move}}) {
-        const Value* given = e.get(key);
-        if (given == nullptr) continue;
-        if (action != nullptr) {
-          const bool later = std::pair{given->key_mark.line, given->key_mark.column} >
-                             std::pair{action->key_mark.line, action->key_mark.column};
-          fail(later ? given->key_mark : action->key_mark, item.field,
-               one_of + ", got '" + first + "' and '" + key + "'");
-        }
-        action = given;
-        first = key;
-        event.action = kind;
-      }
-      if (action == nullptr) fail(item.key_mark, item.field, one_of);
-      event.reading =
-          text(*action, event.action == DrillAction::move ? "a hand coordinate or a head angle"
-                                                          : "a panel reading");
-      if (event.reading.empty()) fail(action->mark, action->field, "the reading cannot be empty");
-      const bool coordinate = is_operator_coordinate(event.reading);
-      const Value* to = e.get("to");
-      const Value* duration = e.get("for");
-      const Value* over = e.get("over");
-      if (over != nullptr && event.action != DrillAction::move)
-        fail(over->key_mark, over->field, "'over' goes with 'move'");
-      if (coordinate && event.action != DrillAction::move)
-        fail(action->mark, action->field,
-             "a hand coordinate or a head angle changes by 'move' (with 'to', and 'over' for a "
-             "ramp), got " +
-                 in_quotes(event.reading));
-      switch (event.action) {
-        case DrillAction::set:
-          if (duration != nullptr)
-            fail(duration->key_mark, duration->field,
-                 "'for' goes with 'press'; a 'set' holds its value until the next event");
-          event.value =
-              number_or_boolean(e.require("to", " (the value that 'set' gives the reading)"));
-          break;
-        case DrillAction::press: {
-          if (to != nullptr)
-            fail(to->key_mark, to->field, "'to' goes with 'set'; a 'press' is value 1 for 'for' s");
-          const Value& d = e.require("for", " (how long 'press' holds the reading at 1)");
-          event.duration = number(d, "a number of seconds");
-          if (event.duration <= 0)
-            fail(d.mark, d.field, "must be greater than 0 s, got " + d.node.Scalar());
-          event.value = 1;
-          break;
-        }
-        case DrillAction::move:
-          if (!coordinate)
-            fail(action->mark, action->field,
-                 "expected a hand coordinate left.qd[K] or right.qd[K] (K = 1..21) or a head angle "
-                 "head.yaw, head.pitch or head.roll, got " +
-                     in_quotes(event.reading));
-          if (duration != nullptr)
-            fail(duration->key_mark, duration->field,
-                 "'for' goes with 'press'; a 'move' takes 'over' (its duration)");
-          event.value = number(e.require("to", " (where 'move' takes the coordinate, m or rad)"),
-                               "a number (m or rad)");
-          if (over != nullptr) {
-            event.duration = number(*over, "a number of seconds");
-            if (event.duration < 0)
-              fail(over->mark, over->field, "must be >= 0 s (0 jumps), got " + over->node.Scalar());
-          }
-          break;
-        case DrillAction::gesture:  // read above
-          break;
-      }
-      drill.script.push_back(std::move(event));
-    }
+    for (const Value& item : items(script, "a list of events"))
+      drill.script.push_back(read_drill_event(item));
   }
   // What only the operator knows (a gesture's words, how gestures chain, a head turn's range)
   // it checks in initialisation; the master points its error at the event (wiring.h).
   s_.drill = std::move(drill);
+}
+
+DrillEvent Loader::read_drill_event(const Value& item) const {
+  const Fields e(*this, item, {"at", "set", "to", "press", "for", "move", "over", "left", "right"});
+  DrillEvent event;
+  event.mark = item.key_mark;
+  const Value& at = e.require("at");
+  event.at = number(at, "a number of seconds");
+  if (event.at < 0) fail(at.mark, at.field, "must be >= 0 s, got " + at.node.Scalar());
+
+  // A gesture: {at: T, right: "flip pwr_switch on"}, checked with the whole script below.
+  const Value* hand = e.get("right") ? e.get("right") : e.get("left");
+  if (hand != nullptr) {
+    read_gesture(e, item, *hand, event);
+    return event;
+  }
+  const Value* action = &drill_action(e, item, event);
+  event.reading =
+      text(*action, event.action == DrillAction::move ? "a hand coordinate or a head angle"
+                                                      : "a panel reading");
+  if (event.reading.empty()) fail(action->mark, action->field, "the reading cannot be empty");
+  const bool coordinate = is_operator_coordinate(event.reading);
+  const Value* over = e.get("over");
+  if (over != nullptr && event.action != DrillAction::move)
+    fail(over->key_mark, over->field, "'over' goes with 'move'");
+  if (coordinate && event.action != DrillAction::move)
+    fail(action->mark, action->field,
+         "a hand coordinate or a head angle changes by 'move' (with 'to', and 'over' for a "
+         "ramp), got " +
+             in_quotes(event.reading));
+  switch (event.action) {
+    case DrillAction::set:
+      read_set(e, event);
+      break;
+    case DrillAction::press:
+      read_press(e, event);
+      break;
+    case DrillAction::move:
+      read_move(e, *action, coordinate, event);
+      break;
+    case DrillAction::gesture:  // read above
+      break;
+  }
+  return event;
+}
+
+void Loader::read_gesture(const Fields& e, const Value& item, const Value& hand,
+                          DrillEvent& event) const {
+  for (const char* other :
+       {"set", "press", "move", "to", "for", "over", e.get("right") && e.get("left") ? "left" : ""})
+    if (const Value* extra = *other ? e.get(other) : nullptr)
+      fail(extra->key_mark, item.field,
+           std::string("a gesture ('left' or 'right') takes no '") + other + "'");
+  event.action = DrillAction::gesture;
+  event.reading = e.get("right") ? "right" : "left";
+  event.gesture = text(hand, "a gesture (reach, press, flip, grasp, deflect, release)");
+  event.mark = hand.mark;
+}
+
+// Exactly one action; with two, the one written second is pointed at.
+const Value& Loader::drill_action(const Fields& e, const Value& item, DrillEvent& event) const {
+  const Value* action = nullptr;
+  std::string first;
+  const std::string one_of =
+      "expected exactly one of 'set' (with 'to'), 'press' (with 'for'), 'move' (with 'to', "
+      "optional 'over') or a gesture ('left' or 'right')";
+  for (const auto& [key, kind] :
+       {std::pair{"set", DrillAction::set}, std::pair{"press", DrillAction::press},
+        std::pair{"move", DrillAction::move}}) {
+    const Value* given = e.get(key);
+    if (given == nullptr) continue;
+    if (action != nullptr) {
+      const bool later = std::pair{given->key_mark.line, given->key_mark.column} >
+                         std::pair{action->key_mark.line, action->key_mark.column};
+      fail(later ? given->key_mark : action->key_mark, item.field,
+           one_of + ", got '" + first + "' and '" + key + "'");
+    }
+    action = given;
+    first = key;
+    event.action = kind;
+  }
+  if (action == nullptr) fail(item.key_mark, item.field, one_of);
+  return *action;
+}
+
+void Loader::read_set(const Fields& e, DrillEvent& event) const {
+  const Value* duration = e.get("for");
+  if (duration != nullptr)
+    fail(duration->key_mark, duration->field,
+         "'for' goes with 'press'; a 'set' holds its value until the next event");
+  event.value = number_or_boolean(e.require("to", " (the value that 'set' gives the reading)"));
+}
+
+void Loader::read_press(const Fields& e, DrillEvent& event) const {
+  const Value* to = e.get("to");
+  if (to != nullptr)
+    fail(to->key_mark, to->field, "'to' goes with 'set'; a 'press' is value 1 for 'for' s");
+  const Value& d = e.require("for", " (how long 'press' holds the reading at 1)");
+  event.duration = number(d, "a number of seconds");
+  if (event.duration <= 0)
+    fail(d.mark, d.field, "must be greater than 0 s, got " + d.node.Scalar());
+  event.value = 1;
+}
+
+void Loader::read_move(const Fields& e, const Value& action, bool coordinate,
+                       DrillEvent& event) const {
+  const Value* duration = e.get("for");
+  const Value* over = e.get("over");
+  if (!coordinate)
+    fail(action.mark, action.field,
+         "expected a hand coordinate left.qd[K] or right.qd[K] (K = 1..21) or a head angle "
+         "head.yaw, head.pitch or head.roll, got " +
+             in_quotes(event.reading));
+  if (duration != nullptr)
+    fail(duration->key_mark, duration->field,
+         "'for' goes with 'press'; a 'move' takes 'over' (its duration)");
+  event.value = number(e.require("to", " (where 'move' takes the coordinate, m or rad)"),
+                       "a number (m or rad)");
+  if (over != nullptr) {
+    event.duration = number(*over, "a number of seconds");
+    if (event.duration < 0)
+      fail(over->mark, over->field, "must be >= 0 s (0 jumps), got " + over->node.Scalar());
+  }
 }
 
 void Loader::read_metrics(const Value& v) {
