@@ -215,6 +215,7 @@ void sphere_ports(Mesh& m, float radius, const Vec3f& centre, const std::vector<
         along(centre, centre + dir) * at(0, 0, out));
 }
 
+// NOLINTNEXTLINE(readability-function-size): a data table, one row per pressurised module
 std::vector<Module> modules() {
   // Chained along y from Harmony aft (-y); each module's far end is the next one's start.
   constexpr float kHarmonyFore = 3.6f, kDestinyFore = -3.6f, kUnityFore = -12.1f;
