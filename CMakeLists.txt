@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.25)
 project(lifeline VERSION 0.1.0 LANGUAGES C CXX)
 
 # Lifeline: FMI 2.0 co-simulation of a cosmonaut's return to the ISS with a SAFER-style jetpack.
-# Layers (see ../shared/DESIGN.md): components/<name> (model + FMI binding), components/sdk
+# Layers (see docs/design.md): components/<name> (model + FMI binding), components/sdk
 # (the FMI glue written once), master/ (import, wiring, macro-step, recording, CLI).
 
 set(CMAKE_CXX_STANDARD 20)

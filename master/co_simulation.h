@@ -34,7 +34,7 @@ struct RunOptions {
   bool progress = false;  // a one-line progress display on stderr
 };
 
-class CoSimulation : private StepControl {
+class CoSimulation final : private StepControl {
  public:
   CoSimulation(const Scenario& scenario, Plan& plan, FmuLogSink sink);
   ~CoSimulation();

@@ -143,9 +143,9 @@ bool ends_with(const std::string& text, std::string_view suffix) {
          text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-// A target of the operator that a drill moves (ICD.md): a hand's left.qd[K] or right.qd[K],
-// K = 1..21 written as the FMU names it (no sign, no leading zero), or a head angle. Checked
-// here, not only against the FMU, because the devices script moves these and only these.
+// A target of the operator that a drill moves (docs/interfaces.md): a hand's left.qd[K] or
+// right.qd[K], K = 1..21 written as the FMU names it (no sign, no leading zero), or a head angle.
+// Checked here, not only against the FMU, because the devices script moves these and only these.
 bool is_operator_coordinate(const std::string& text) {
   if (text == "head.yaw" || text == "head.pitch" || text == "head.roll") return true;
   std::string_view rest = text;

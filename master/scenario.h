@@ -88,7 +88,8 @@ enum class DrillAction { set, press, move, gesture };
 struct DrillEvent {
   double at = 0;  // s
   DrillAction action = DrillAction::set;
-  std::string reading;  // a panel reading of ICD.md ("aah_button"), or a coordinate to move
+  std::string
+      reading;  // a panel reading of docs/interfaces.md ("aah_button"), or a coordinate to move
   double value = 0;     // set's and move's "to"; 1 for a press
   double duration = 0;  // s; press's "for" (> 0), move's "over" (>= 0, 0 jumps)
   // A gesture of the operator's hands: `reading` is the hand ("right"), this what it does

@@ -2,12 +2,12 @@
 //
 // DeviceReadings are the raw quantities of the seed's hardware block (section 2): the Rift
 // headset's orientation, each Touch controller's pose, and each Manus glove's finger flex.
-// Poses are in the calibrated torso frame CCS (ICD.md: x forward, y right, z toward the feet,
-// origin at the chest): a bridge for a particular tracker converts from its room frame once,
+// Poses are in the calibrated torso frame CCS (docs/interfaces.md: x forward, y right, z toward the
+// feet, origin at the chest): a bridge for a particular tracker converts from its room frame once,
 // at calibration, so everything past the bridge speaks CCS.
 //
-// OperatorPose is what the rest of the system consumes: ICD.md's q_d per hand and the head's
-// angles relative to the torso.
+// OperatorPose is what the rest of the system consumes: docs/interfaces.md's q_d per hand and the
+// head's angles relative to the torso.
 #pragma once
 
 #include <array>
@@ -29,8 +29,9 @@ struct DeviceReadings {
 };
 
 struct OperatorPose {
-  std::array<std::array<double, 21>, 2> qd{};  // left, right: ICD.md q_d[1..21], m and rad
-  std::array<double, 3> head{};                // yaw, pitch, roll, rad (ICD.md head.*)
+  std::array<std::array<double, 21>, 2>
+      qd{};                      // left, right: docs/interfaces.md q_d[1..21], m and rad
+  std::array<double, 3> head{};  // yaw, pitch, roll, rad (docs/interfaces.md head.*)
 };
 
 }  // namespace lifeline::tracker

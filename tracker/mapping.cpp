@@ -78,7 +78,7 @@ Angles nearest(const Angles& principal, const Angles* previous) {
   return distance(second) < distance(first) ? second : first;
 }
 
-// R = Rz(a) Rx(b) Ry(c), the hand's order (ICD.md q[4..6]). With
+// R = Rz(a) Rx(b) Ry(c), the hand's order (docs/interfaces.md q[4..6]). With
 //   R = [ca cc - sa sb sc, -sa cb, ca sc + sa sb cc;
 //        sa cc + ca sb sc,  ca cb, sa sc - ca sb cc;
 //        -cb sc,            sb,    cb cc           ],
@@ -98,7 +98,7 @@ Angles zxy_angles(const Mat3& r, const Angles* previous) {
   return nearest({a, s * kPi / 2, c}, previous);
 }
 
-// R = Rz(a) Ry(b) Rx(c), the head's order (ICD.md head.*). The first column is
+// R = Rz(a) Ry(b) Rx(c), the head's order (docs/interfaces.md head.*). The first column is
 // (ca cb, sa cb, -sb); Rz(-a) R = Ry(b) Rx(c) = [cb, sb sc, sb cc; 0, cc, -sc; -sb, cb sc,
 // cb cc]. At the lock (cb = 0, sb = s) the middle column is (-sin(a - s c), cos(a - s c), 0).
 Angles zyx_angles(const Mat3& r, const Angles* previous) {

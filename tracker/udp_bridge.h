@@ -1,6 +1,7 @@
 // The receiving end of the seed's transit channel (section 2, fig. 3): the headset's process owns
 // the Oculus devices and forwards their readings over UDP; this bridge, the seed's "Oculus
-// Control" block, receives them for the control scheme. ICD.md: devices.source = udp:HOST:PORT.
+// Control" block, receives them for the control scheme. docs/interfaces.md: devices.source =
+// udp:HOST:PORT.
 //
 // A receiver thread validates every datagram (sender, size, packet.h's layout and ranges,
 // sequence) and keeps the newest accepted one in a slot that the simulation thread copies out
@@ -111,8 +112,8 @@ struct UdpEndpoint {
   std::uint16_t port = 0;
 };
 
-// Parses ICD.md's source form "udp:HOST:PORT"; "udp:PORT" and "udp::PORT" mean HOST 127.0.0.1.
-// Throws std::runtime_error naming the text on a malformed one.
+// Parses docs/interfaces.md's source form "udp:HOST:PORT"; "udp:PORT" and "udp::PORT" mean HOST
+// 127.0.0.1. Throws std::runtime_error naming the text on a malformed one.
 UdpEndpoint parse_udp_source(std::string_view source);
 
 class UdpBridge {

@@ -1,13 +1,13 @@
 // The hand in MuJoCo 2.2.2: an MJCF string generated from the HandModel that build_hand made of
 // the parameter table, loaded from an in-memory VFS. What keeps it the same model:
-// - every number printed with %.17g (%g loses about 5e-7, REFERENCE.md 5.4);
+// - every number printed with %.17g (%g loses about 5e-7, docs/sources.md §3);
 // - compiler angle="radian" (MJCF ranges default to degrees) and inertiafromgeom="false" with an
 //   explicit <inertial> per body (the default would derive inertia from the geoms);
 // - MuJoCo composes several joints in one body in the moving frame, in order, which is our
 //   chain of massless bodies with identity placements: the three slides and the z, x, y hinges
 //   become one body (the palm), so no placeholder masses are needed;
 // - armature per joint as in the table, no joint damping (MuJoCo's Euler would treat it
-//   implicitly, REFERENCE.md 5.3), gravity 0, integrator Euler (semi-implicit, like ours);
+//   implicitly, docs/sources.md §2), gravity 0, integrator Euler (semi-implicit, like ours);
 // - contacts and limits switched by disableflags, not by editing the model.
 // The contact cases (EngineOptions::scene) add, from the scene's own numbers:
 // - the scene's implicit PD (7) exactly: dt kd + dt^2 kp added to each joint's armature (MuJoCo's

@@ -1,5 +1,5 @@
-// The body_dynamics interface of ICD.md, declared once for every body component: the fast
-// body (fmu.cpp: RK4 or semi-implicit Euler) and the CVODE reference (reference_fmu.cpp) bind
+// The body_dynamics interface of docs/interfaces.md, declared once for every body component: the
+// fast body (fmu.cpp: RK4 or semi-implicit Euler) and the CVODE reference (reference_fmu.cpp) bind
 // the same inputs, parameters and outputs with the same names, units and descriptions, so a
 // scenario swaps one for the other without touching a connection.
 #pragma once

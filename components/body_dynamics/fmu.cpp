@@ -1,5 +1,5 @@
-// body_dynamics as an FMU: the variables of ICD.md (body_interface.h) bound to the model's
-// data, plus the choice of the fast integrator and its sub-step.
+// body_dynamics as an FMU: the variables of docs/interfaces.md (body_interface.h) bound to the
+// model's data, plus the choice of the fast integrator and its sub-step.
 #include <stdexcept>
 #include <string>
 

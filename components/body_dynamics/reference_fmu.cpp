@@ -1,4 +1,4 @@
-// body_reference as an FMU: the variables of ICD.md (body_interface.h), the same as
+// body_reference as an FMU: the variables of docs/interfaces.md (body_interface.h), the same as
 // body_dynamics's, so that a scenario swaps one for the other without touching a connection;
 // integrated by CVODE (body_reference.h) instead of a fixed step. It adds the tolerances and
 // CVODE's work counters. There is no "integrator" (CVODE Adams is the only one) and no

@@ -1,5 +1,5 @@
-// camera_rig as an FMU: the variables of ICD.md bound to the gimbal's data. The rings' angles
-// and rates are outputs and the whole state, so a saved FMU state captures the rig.
+// camera_rig as an FMU: the variables of docs/interfaces.md bound to the gimbal's data. The rings'
+// angles and rates are outputs and the whole state, so a saved FMU state captures the rig.
 #include <stdexcept>
 #include <string>
 

@@ -1,5 +1,5 @@
-// devices as an FMU: the operator. One of four sources (ICD.md `source`) gives the hands'
-// targets q_d and the head's angles: none (the rest pose), script:PATH (script.h: readings,
+// devices as an FMU: the operator. One of four sources (docs/interfaces.md `source`) gives the
+// hands' targets q_d and the head's angles: none (the rest pose), script:PATH (script.h: readings,
 // hand moves and gestures), trace:PATH (a recorded session, trace.h), or udp:HOST:PORT (the
 // tracker bridge, udp_bridge.h, for a person in the loop: run it with --realtime). A master's
 // drill (`drill`, drill.h) is played instead of the source when given. What was delivered can

@@ -145,7 +145,7 @@ Reading reading_named(std::string_view name, std::string_view source_name, int l
   return reading;
 }
 
-// Toggles and buttons read [0, 1], joystick axes [-1, 1] (ICD.md).
+// Toggles and buttons read [0, 1], joystick axes [-1, 1] (docs/interfaces.md).
 void check_reading_value(Reading reading, double value, std::string_view source_name, int line_no) {
   const double lo = is_joystick(reading) ? -1.0 : 0.0;
   if (value < lo || value > 1.0) {

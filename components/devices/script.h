@@ -30,7 +30,7 @@ struct ScriptEvent {
   int line = 0;         // 1-based line in the source text
 };
 
-// Hand targets: ICD.md's left.qd[1..21] and right.qd[1..21].
+// Hand targets: docs/interfaces.md's left.qd[1..21] and right.qd[1..21].
 enum class Hand : int { left, right };
 inline constexpr int kHands = 2;
 inline constexpr int kHandCoordinates = 21;
@@ -52,7 +52,7 @@ enum class HandProfile { linear, minimum_jerk };
 struct HandMove {
   double time = 0;  // s
   Hand hand{};
-  int coordinate = 0;   // 0-based: q[coordinate + 1] of ICD.md
+  int coordinate = 0;   // 0-based: q[coordinate + 1] of docs/interfaces.md
   double from = 0;      // where the target is at `time` (parse_script fills it in)
   double to = 0;        // m or rad
   double duration = 0;  // s; 0 = jump

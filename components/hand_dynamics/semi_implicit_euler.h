@@ -21,7 +21,7 @@ struct PdGains {
 // Gains the paper's explicit scheme keeps stable at dt = 1 ms for this hand, about critically
 // damped: 50 N/m, 10 N s/m on r_h (0.78 kg); 1 N m/rad, 0.08 N m s/rad on the wrist; per
 // phalanx from proximal to distal 0.05, 0.02, 0.01 N m/rad and 2e-3, 5e-4, 2e-4 N m s/rad,
-// within dt kd lambda_max(M^-1) < 2 (REFERENCE.md 5.3). Too soft to press the panel: the
+// within dt kd lambda_max(M^-1) < 2 (docs/sources.md §2). Too soft to press the panel: the
 // scene (scene.h) treats its stronger gains implicitly instead.
 PdGains explicit_gains();
 

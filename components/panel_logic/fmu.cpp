@@ -1,4 +1,4 @@
-// panel_logic as an FMU: the variables of ICD.md bound to the controller's data.
+// panel_logic as an FMU: the variables of docs/interfaces.md bound to the controller's data.
 #include <stdexcept>
 
 #include "component.h"

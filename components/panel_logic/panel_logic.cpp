@@ -12,8 +12,8 @@ namespace lifeline::panel_logic {
 
 namespace {
 
-// Toggles and buttons are continuous readings in [0, 1] (ICD.md); one threshold for all so a
-// hand model and a script agree on what "on" and "pressed" mean.
+// Toggles and buttons are continuous readings in [0, 1] (docs/interfaces.md); one threshold for all
+// so a hand model and a script agree on what "on" and "pressed" mean.
 constexpr double kOnLevel = 0.5;
 
 bool is_on(double level) {

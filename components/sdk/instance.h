@@ -1,5 +1,5 @@
 // One FMU instance: a component, its declaration table, and the FMI 2.0 co-simulation state
-// machine around them (REFERENCE.md 1.3). Every fmi2* function of the exported C API is one
+// machine around them (docs/sources.md §1). Every fmi2* function of the exported C API is one
 // member here; a call in the wrong state, with an unknown value reference, a non-finite Real
 // or a variable its causality forbids setting returns fmi2Error and logs why.
 #pragma once

@@ -1,9 +1,9 @@
 // What belongs to the cosmonaut, apart from the gloves (glove.h): the suit and the SAFER
-// jetpack as one static mesh in LCS (ICD.md: origin at the centre of mass, x forward out of the
-// chest, y right, z toward the feet), the eye point and the chest frame's origin, and the 24
-// thrusters with the jets a force and torque command fires.
+// jetpack as one static mesh in LCS (docs/interfaces.md: origin at the centre of mass, x forward
+// out of the chest, y right, z toward the feet), the eye point and the chest frame's origin, and
+// the 24 thrusters with the jets a force and torque command fires.
 //
-// Sizes (REFERENCE.md 7 where known, estimates otherwise): a suited cosmonaut about 1.8 m from
+// Sizes (docs/sources.md §6 where known, estimates otherwise): a suited cosmonaut about 1.8 m from
 // the boot soles to the helmet's top, legs in the neutral posture of weightlessness (hips bent
 // about 35 degrees, knees about 50), so that the eye point sees the chest and the knees; SAFER's
 // envelope 25 cm deep and 66 cm wide, its two side towers 53 cm tall on either side of the
@@ -49,7 +49,7 @@ inline constexpr double kUpperArmRadius = 0.065, kForearmRadius = 0.055;
 struct ArmPose {
   Eigen::Vector3d shoulder, elbow, cuff;  // cuff: the forearm's end, short of the wrist
 };
-// `right`: the right arm (+y); `wrist`: the hand's wrist centre r_h (ICD.md, CCS).
+// `right`: the right arm (+y); `wrist`: the hand's wrist centre r_h (docs/interfaces.md, CCS).
 ArmPose arm_pose(bool right, const Eigen::Vector3d& wrist);
 
 // A SAFER thruster in LCS: the centre of its nozzle's exit and the unit direction its jet goes;

@@ -1,5 +1,5 @@
-// stereo_render as an FMU: the variables of ICD.md bound to the renderer's view state and
-// settings. Set-up (EGL, shaders, meshes, the output) happens once, in initialization; a step
+// stereo_render as an FMU: the variables of docs/interfaces.md bound to the renderer's view state
+// and settings. Set-up (EGL, shaders, meshes, the output) happens once, in initialization; a step
 // hands the frames that fall in it to the render thread (frame_pipeline.h) and goes on.
 #include <chrono>
 #include <cmath>
@@ -8,8 +8,8 @@
 
 #include "component.h"
 #include "frame_pipeline.h"
-#include "world/hand.h"
 #include "vector_names.h"
+#include "world/hand.h"
 #include "world_interface.h"
 
 namespace lifeline::stereo_render {

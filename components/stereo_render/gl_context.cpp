@@ -198,7 +198,7 @@ void GlContext::create(Platform platform, const WindowSpec* window) {
       throw RenderError(platform_name_ + " has no OpenGL-renderable config");
     }
   }
-  // 4.5 exactly: asking Mesa for 4.6 fails with EGL_BAD_MATCH (REFERENCE.md 6.1).
+  // 4.5 exactly: asking Mesa for 4.6 fails with EGL_BAD_MATCH (docs/sources.md §4).
   const EGLint attributes[] = {EGL_CONTEXT_MAJOR_VERSION,
                                4,
                                EGL_CONTEXT_MINOR_VERSION,

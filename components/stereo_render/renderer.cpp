@@ -166,7 +166,8 @@ struct StationLods {
 
 // What skins the gloves: the hands' models, this frame's pose, the bind pose and the bones.
 struct GloveSkinning {
-  world::HandModel hands[2] = {world::make_hand(world::Side::left), world::make_hand(world::Side::right)};
+  world::HandModel hands[2] = {world::make_hand(world::Side::left),
+                               world::make_hand(world::Side::right)};
   world::HandKinematics posed[2], bind[2];
   BoneMatrices bones[2];
 };
@@ -386,10 +387,10 @@ Mat4d draw_far_shadow_map(const Vec3d& sun, const StationLods& station, const Me
 // body, so that float coordinates stay small near it), the hands' joints, the panel at its
 // readings, the sun and its two shadow maps, the plumes' levels.
 struct FramePose {
-  Vec3d origin;                           // WCS: where the render world's origin is
-  Mat3d body_rotation;                    // LCS -> WCS
-  Mat4d body;                             // LCS -> render world
-  Mat4d chest;                            // CCS -> render world
+  Vec3d origin;                              // WCS: where the render world's origin is
+  Mat3d body_rotation;                       // LCS -> WCS
+  Mat4d body;                                // LCS -> render world
+  Mat4d chest;                               // CCS -> render world
   const world::JointVector* hand_joints[2];  // left, right: q[1..21]
   world::PanelPose panel;
   Vec3d sun;                      // toward the sun, unit

@@ -5,8 +5,8 @@
 // off-axis frustum per eye given by the tangents of its half-angles (OpenXR's XrFovf); the
 // right eye's frustum is the left one's mirror image.
 //
-// Head angles (ICD.md camera.yaw/pitch/roll) turn the head relative to the torso (LCS axes):
-// R_head = Rz(yaw) Ry(pitch) Rx(roll). With LCS z toward the feet, + yaw looks right,
+// Head angles (docs/interfaces.md camera.yaw/pitch/roll) turn the head relative to the torso (LCS
+// axes): R_head = Rz(yaw) Ry(pitch) Rx(roll). With LCS z toward the feet, + yaw looks right,
 // + pitch looks up, + roll tips the right ear down.
 //
 // Eye coordinates are OpenGL's: x right, y up, looking along -z.
@@ -24,7 +24,7 @@ enum class Eye { left = 0, right = 1 };
 
 // Tangents of the half-angles of the left eye's field of view.
 struct FieldOfView {
-  double outward = 0.964926;  // to the left (Rift CV1, REFERENCE.md 6.2)
+  double outward = 0.964926;  // to the left (Rift CV1, docs/sources.md §5)
   double inward = 0.715264;   // to the right, toward the nose
   double down = 1.110925;
   double up = 0.889498;

@@ -328,7 +328,7 @@ TEST(Evaluate, UnsortedHandBuiltScriptStillUsesTime) {
 
 using dv::Hand;
 
-double qd(const dv::HandTargets& t, Hand h, int k1) {  // k1 1-based, as ICD.md
+double qd(const dv::HandTargets& t, Hand h, int k1) {  // k1 1-based, as docs/interfaces.md
   return t.qd[static_cast<std::size_t>(h)][static_cast<std::size_t>(k1 - 1)];
 }
 double rate(const dv::HandTargets& t, Hand h, int k1) {

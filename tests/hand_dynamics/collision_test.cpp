@@ -23,8 +23,8 @@
 
 namespace hd = lifeline::hand_dynamics;
 using hd::Box, hd::Capsule, hd::ContactPoint, hd::Mat3, hd::Vec3;
-using lifeline::world::testing::random_unit;
 using lifeline::testing::allocation_count;
+using lifeline::world::testing::random_unit;
 
 namespace {
 

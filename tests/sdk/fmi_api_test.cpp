@@ -376,8 +376,9 @@ TEST(FmiApi, SavedStateGivesIdenticalContinuations) {
   }
 }
 
-// The CVODE reference declares the body's interface (ICD.md) exactly, so a scenario swaps one
-// for the other without touching a connection; driven the same way, it follows the same path.
+// The CVODE reference declares the body's interface (docs/interfaces.md) exactly, so a scenario
+// swaps one for the other without touching a connection; driven the same way, it follows the same
+// path.
 TEST(FmiApi, BodyReferenceIsADropInForBodyDynamics) {
   auto fast = open("body_dynamics");
   auto ref = open("body_reference");

@@ -25,8 +25,8 @@ using sr::Vec3f;
 namespace {
 
 constexpr int kSegments = 24;
-constexpr float kThrust = 14.24f;   // ICD.md: F = 4 f
-constexpr float kTorqueMax = 2.0f;  // ICD.md: T
+constexpr float kThrust = 14.24f;   // docs/interfaces.md: F = 4 f
+constexpr float kTorqueMax = 2.0f;  // docs/interfaces.md: T
 
 Vec3d position(const sr::Vertex& v) {
   return Vec3d(v.position[0], v.position[1], v.position[2]);
@@ -148,7 +148,7 @@ TEST(Suit, ProportionsAndColours) {
   EXPECT_LT(all.hi.z(), 1.25);
   EXPECT_LT(all.lo.z(), -0.25);
   EXPECT_GT(all.lo.z(), -0.35);
-  // SAFER: 66 cm across the towers, 25 cm deep, 53 cm tall towers (REFERENCE.md 7).
+  // SAFER: 66 cm across the towers, 25 cm deep, 53 cm tall towers (docs/sources.md §6).
   const std::vector<sr::CosmonautPart> parts = sr::suit_and_jetpack_parts(kSegments);
   const Bounds towers = bounds(part(parts, "safer_towers").mesh);
   EXPECT_NEAR(towers.hi.y() - towers.lo.y(), 0.66, 0.01);
@@ -328,7 +328,7 @@ TEST(Thrusters, RotationFiresACoupleOfTwoJets) {
       }
       EXPECT_LT(force.norm(), 1e-5f) << "a couple: no net force";
       EXPECT_GT(torque[axis] * sign, 0.0f) << "axis " << axis << " sign " << sign;
-      // About that axis only, with an arm of 0.4 to 0.7 m (REFERENCE.md 7: 0.5-0.65 m).
+      // About that axis only, with an arm of 0.4 to 0.7 m (docs/sources.md §6: 0.5-0.65 m).
       for (int other = 0; other < 3; ++other) {
         if (other != axis) {
           EXPECT_LT(std::abs(torque[other]), 1e-5f);

@@ -17,8 +17,8 @@
 
 namespace world = lifeline::world;
 namespace sr = lifeline::stereo_render;
-using world::Side;
 using sr::Vec3f;
+using world::Side;
 
 namespace {
 
@@ -187,33 +187,34 @@ void at_random_poses(unsigned seed, Check check) {
 }
 
 TEST(Glove, RigidVerticesFollowTheirBodysKinematics) {
-  at_random_poses(20240611, [](const world::HandModel&, const sr::Glove& g, const world::HandKinematics& posed,
-                               const std::vector<Vec3f>& skinned) {
-    std::array<int, sr::kBones> rigid_count{};
-    for (std::size_t i = 0; i < skinned.size(); ++i) {
-      const int bone = rigid_bone(g.mesh.vertices[i]);
-      if (bone < 0) continue;
-      ++rigid_count[bone];
-      const int body = sr::bone_body(bone);
-      // Where the body's own frame carries the bind-pose point.
-      const world::Vec3 local =
-          world::body_rotation(g.bind, body).transpose() *
-          (position(g.mesh.vertices[i]).cast<double>() - world::body_origin(g.bind, body));
-      const world::Vec3 expected = world::body_point(posed, body, local);
-      ASSERT_LT((skinned[i].cast<double>() - expected).norm(), 1e-5)
-          << "vertex " << i << " of bone " << bone;
-    }
-    // Every body has a rigid part (the palm, and each phalanx between its joints).
-    for (int b = 0; b < sr::kBones; ++b) EXPECT_GT(rigid_count[b], 0) << "bone " << b;
-  });
+  at_random_poses(
+      20240611, [](const world::HandModel&, const sr::Glove& g, const world::HandKinematics& posed,
+                   const std::vector<Vec3f>& skinned) {
+        std::array<int, sr::kBones> rigid_count{};
+        for (std::size_t i = 0; i < skinned.size(); ++i) {
+          const int bone = rigid_bone(g.mesh.vertices[i]);
+          if (bone < 0) continue;
+          ++rigid_count[bone];
+          const int body = sr::bone_body(bone);
+          // Where the body's own frame carries the bind-pose point.
+          const world::Vec3 local =
+              world::body_rotation(g.bind, body).transpose() *
+              (position(g.mesh.vertices[i]).cast<double>() - world::body_origin(g.bind, body));
+          const world::Vec3 expected = world::body_point(posed, body, local);
+          ASSERT_LT((skinned[i].cast<double>() - expected).norm(), 1e-5)
+              << "vertex " << i << " of bone " << bone;
+        }
+        // Every body has a rigid part (the palm, and each phalanx between its joints).
+        for (int b = 0; b < sr::kBones; ++b) EXPECT_GT(rigid_count[b], 0) << "bone " << b;
+      });
 }
 
 TEST(Glove, IndexFingertipIsWhereTheKinematicsPutsIt) {
   const world::HandParameters& p = world::eva_glove_hand();
   const world::PhalanxParameters& distal = p.fingers[1].phalanges[2];
   const int body = world::finger_body(1, 2), bone = 1 + 3 * 1 + 2;
-  at_random_poses(7, [&](const world::HandModel&, const sr::Glove& g, const world::HandKinematics& posed,
-                         const std::vector<Vec3f>& skinned) {
+  at_random_poses(7, [&](const world::HandModel&, const sr::Glove& g,
+                         const world::HandKinematics& posed, const std::vector<Vec3f>& skinned) {
     // The skinned fingertip: the index finger's vertex farthest from its distal joint.
     const world::Vec3 joint = world::body_origin(posed, body);
     double farthest = -1.0;
@@ -268,7 +269,8 @@ TEST(Glove, CoversEveryCollisionCapsuleAtTheBindPose) {
       // step the angle between rings: the phalanges take segments / 2 around (glove.h).
       const double step = 2.0 * std::numbers::pi / (segments / 2);
       const double slack = c.radius * (1.0 - std::cos(step)) + 1e-6;
-      const world::Vec3 lo = a.cwiseMin(b).array() - c.radius, hi = a.cwiseMax(b).array() + c.radius;
+      const world::Vec3 lo = a.cwiseMin(b).array() - c.radius,
+                        hi = a.cwiseMax(b).array() + c.radius;
       for (int k = 0; k < 3; ++k) {
         EXPECT_LE(mesh.lo[k], lo[k] + slack) << "body " << c.body << " axis " << k;
         EXPECT_GE(mesh.hi[k], hi[k] - slack) << "body " << c.body << " axis " << k;

@@ -45,10 +45,10 @@ Quat about_z(double a) {
 Mat3 matrix(const Quat& q) {
   return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
 }
-Mat3 hand_rotation(double theta, double phi, double psi) {  // ICD.md: Rz Rx Ry
+Mat3 hand_rotation(double theta, double phi, double psi) {  // docs/interfaces.md: Rz Rx Ry
   return matrix(multiply(multiply(about_z(theta), about_x(phi)), about_y(psi)));
 }
-Mat3 head_rotation(double yaw, double pitch, double roll) {  // ICD.md: Rz Ry Rx
+Mat3 head_rotation(double yaw, double pitch, double roll) {  // docs/interfaces.md: Rz Ry Rx
   return matrix(multiply(multiply(about_z(yaw), about_y(pitch)), about_x(roll)));
 }
 Quat quat(const Mat3& r) {

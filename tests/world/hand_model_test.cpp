@@ -42,8 +42,10 @@ Vec6 random_vec6(std::mt19937& rng) {
 Vec3 fingertip_in_palm(const world::HandKinematics& data, int finger) {
   const world::HandParameters& p = world::eva_glove_hand();
   const int distal = world::finger_body(finger, 2);
-  const Vec3 tip = world::body_point(data, distal, Vec3(p.fingers[finger].phalanges[2].length, 0, 0));
-  return world::body_rotation(data, world::kPalm).transpose() * (tip - world::body_origin(data, world::kPalm));
+  const Vec3 tip =
+      world::body_point(data, distal, Vec3(p.fingers[finger].phalanges[2].length, 0, 0));
+  return world::body_rotation(data, world::kPalm).transpose() *
+         (tip - world::body_origin(data, world::kPalm));
 }
 
 TEST(Spatial, TransformsAgreeWithTheirMatrices) {
@@ -67,30 +69,30 @@ TEST(Spatial, TransformsAgreeWithTheirMatrices) {
 TEST(HandModel, CoordinatesInIcdOrder) {
   const world::HandModel hand = world::make_hand(Side::right);
   const std::array<std::string, world::kDof> names = {"r_h.x",
-                                                   "r_h.y",
-                                                   "r_h.z",
-                                                   "theta",
-                                                   "phi",
-                                                   "psi",
-                                                   "thumb_metacarpal",
-                                                   "thumb_proximal",
-                                                   "thumb_distal",
-                                                   "index_proximal",
-                                                   "index_middle",
-                                                   "index_distal",
-                                                   "middle_proximal",
-                                                   "middle_middle",
-                                                   "middle_distal",
-                                                   "ring_proximal",
-                                                   "ring_middle",
-                                                   "ring_distal",
-                                                   "little_proximal",
-                                                   "little_middle",
-                                                   "little_distal"};
+                                                      "r_h.y",
+                                                      "r_h.z",
+                                                      "theta",
+                                                      "phi",
+                                                      "psi",
+                                                      "thumb_metacarpal",
+                                                      "thumb_proximal",
+                                                      "thumb_distal",
+                                                      "index_proximal",
+                                                      "index_middle",
+                                                      "index_distal",
+                                                      "middle_proximal",
+                                                      "middle_middle",
+                                                      "middle_distal",
+                                                      "ring_proximal",
+                                                      "ring_middle",
+                                                      "ring_distal",
+                                                      "little_proximal",
+                                                      "little_middle",
+                                                      "little_distal"};
   for (int i = 0; i < world::kDof; ++i) EXPECT_EQ(names[i], hand.body(i).name) << i;
   // A chain x, y, z, then theta about z, phi about x, psi about y; fingers hang off the palm.
   const std::array<Vec3, world::kBaseDof> axes = {Vec3::UnitX(), Vec3::UnitY(), Vec3::UnitZ(),
-                                               Vec3::UnitZ(), Vec3::UnitX(), Vec3::UnitY()};
+                                                  Vec3::UnitZ(), Vec3::UnitX(), Vec3::UnitY()};
   for (int i = 0; i < world::kBaseDof; ++i) {
     EXPECT_EQ(hand.parent(i), i - 1);
     EXPECT_EQ(hand.body(i).axis, axes[i]);
@@ -206,8 +208,8 @@ TEST(ForwardKinematics, PointJacobianMatchesCentralDifferences) {
     for (int trial = 0; trial < 5; ++trial) {
       data.q = random_configuration(hand, rng);
       world::forward_kinematics(hand, data);
-      for (int body :
-           {world::kPalm, world::finger_body(0, 2), world::finger_body(2, 1), world::finger_body(4, 2)}) {
+      for (int body : {world::kPalm, world::finger_body(0, 2), world::finger_body(2, 1),
+                       world::finger_body(4, 2)}) {
         const Vec3 local(0.01, -0.004, 0.006);
         const Vec3 point = world::body_point(data, body, local);
         const Vec3 direction = Vec3(0.3, -0.5, 0.8).normalized();
