@@ -1,19 +1,6 @@
-// Verification studies: two components with the same interface (a fast integrator and a
-// reference, two versions of one model, ours and a third party's) run side by side in one
-// run, fed the same inputs, and compared every macro-step.
-//
-// Each variable a comparison lists (an exact name or a structured prefix) is expanded on both
-// components; the members must be outputs of both with the same type and unit. The members'
-// structure chooses the error measure:
-//   - members .w .x .y .z: the angle between the two attitudes, 2 atan2(|v|, |w|) of
-//     q_a^-1 (x) q_b, in rad, in [0, pi]; q and -q are the same attitude, and neither needs
-//     to be normalised (the same angle as 2 acos(min(1, |<q_a, q_b>|)) of the normalised
-//     quaternions, without acos's loss of precision near 0);
-//   - any other set of members (.x .y .z, [1] ... [n]): the Euclidean norm of a - b;
-//   - one scalar: |a - b|.
-// The study writes each measure's time series (divergence.csv, at the rows of results.csv),
-// keeps the largest value and when it occurred and the value at the end (from every
-// macro-step), draws divergence.svg and prints a table with the cost of each component.
+// Verification studies: two components with the same interface run side by side, fed the same
+// inputs, compared every macro-step; the members' structure chooses the measure (attitude angle,
+// Euclidean norm, absolute difference): docs/verification.md, "How a comparison measures".
 #pragma once
 
 #include <cstdint>

@@ -1,33 +1,6 @@
-// The hand in Bullet 3.24 (double precision: built with bullet-float64's -DBT_USE_DOUBLE_PRECISION,
-// linked to the *-float64 libraries) as a btMultiBody with a fixed base (the torso) and one link
-// per body, link i = our body i, from the HandModel that build_hand made of the parameter table.
-// What keeps it the same model:
-// - Bullet's link frame sits at the centre of mass with the body frame's orientation:
-//   rotParentToThis = placement.rotation, parentComToThisPivotOffset = placement.origin -
-//   com(parent), thisPivotToThisComOffset = com; Bullet turns a revolute link by -q about its
-//   axis in the parent-to-link rotation, as our joint_transform does.
-// - Link inertias must be diagonal in the link frame (they are: boxes and cylinders).
-// - Links default to 0.04 linear and angular damping, applied inside ABA (F = m v (k + k|v|)):
-//   set to 0. Joint speeds clamp at +-100 (setMaxCoordinateVelocity): set to infinity.
-// - Bullet has no joint armature. A massless revolute link whose parent's angular velocity is
-//   always perpendicular to its axis spins about that axis at exactly qd_i, so an inertia
-//   a axis axis^T on it is exactly an armature a: that carries theta's (parent prismatic) and
-//   phi's (parent theta about z, always perpendicular to x). psi's cannot be carried (the palm
-//   spins about y at psi_dot + theta_dot sin(phi)), so Bullet's reference model is ours with
-//   psi's armature removed (bullet_reference below); the gate compares it with that.
-// The contact cases (EngineOptions::scene) add, from the scene's own numbers:
-// - the scene's implicit PD (7) as one soft bilateral row per joint in Bullet's own PGS
-//   (ImplicitJointSprings): a spring-damper k, c treated implicitly is the constraint
-//   qd' = v* - lambda / (dt c + dt^2 k), so (A + CFM) lambda = v* - J qd' with CFM =
-//   1 / (dt c + dt^2 k); solved to convergence this is exactly scene.cpp's M + dt D + dt^2 K;
-// - the panel's elements as fixed-base btMultiBody chains (panel_chain), one link per
-//   coordinate, their springs the same soft rows (implicit, like ours), their stops
-//   btMultiBodyJointLimitConstraint (rows only once a stop is reached or passed: ours are
-//   speculative within 5 % of the travel); the housing a static btCollisionObject;
-// - the scene's capsules as colliders, contacts within the scene's margin
-//   (gContactBreakingThreshold), box friction of mu / sqrt 2 per direction along two fixed
-//   tangents (ours: the same box), contact erp and limit erp as ours, split impulse off,
-//   warm starting of the articulated rows on, the scene's iteration cap.
+// The hand in Bullet 3.24 (double precision) as a btMultiBody with a fixed base, one link per
+// body, from the same HandModel as ours. What keeps it the same model: docs/hands.md, "The hand
+// in Bullet".
 #include <BulletCollision/CollisionShapes/btBoxShape.h>
 #include <BulletCollision/CollisionShapes/btCapsuleShape.h>
 #include <BulletCollision/CollisionShapes/btCompoundShape.h>

@@ -1,29 +1,6 @@
 // The project's hand against MuJoCo 2.2.2 and Bullet 3.24, all three generated from one
-// parameter table (eva_glove_hand() -> build_hand()), nothing typed twice.
-//   1. The gate: forward kinematics (every body frame MuJoCo or Bullet has, every joint axis
-//      and anchor, every centre of mass) and forward dynamics with contacts and limits off
-//      (q̈ for random q, qd, tau) agree with ours to 1e-9, relative, for both hands. Otherwise
-//      it prints the worst disagreement and exits 1: timings of different models mean nothing.
-//   2. The free cases (kCases): each engine steps the right hand at dt = 1 ms under the PD
-//      torques (7) toward a moving target, the same gains and target in all three (ours:
-//      hand_dynamics::step; MuJoCo: qfrc_applied + mj_step; Bullet: addJointTorque +
-//      stepSimulation(dt, 0, dt)). Warm-up, then rounds of timed steps, the engines taking
-//      turns; per-step median and p99 (µs) over all rounds, the spread of the rounds' medians,
-//      and ours/theirs. Only the step call is timed (reading the state and forming tau are not).
-//      After the run each engine's final q is compared with ours stepped on the same model.
-//   3. The contact cases (kCases): the scene's right hand (scene.h) under its implicit PD with
-//      default_gains pressing the RTRN button and holding the joystick deflected, the panel
-//      element built in each engine from the same SceneModel. Gated first: the element's
-//      shapes against panel_pose at random coordinates (1e-9), and MuJoCo's approach against
-//      ours until the first contact (1e-9: it computes our PD exactly); a failure skips the
-//      case's timings and makes the exit status 1. Then the approach, and rounds of timed steps
-//      holding the target; besides the times, per step the contacts, rows, sweeps, the
-//      deepest penetration, the complementarity residual, the normal force, and the element's
-//      reading at the end, so that one sees whether the engines did the same thing.
-// A plain program (its own percentiles), not in ctest. Run on an otherwise idle machine,
-// preferably pinned to one core:
-//   taskset -c 1 build-bench/bin/hand_engines_bench [steps per round = 20000] [rounds = 3]
-//   build-bench/bin/hand_engines_bench --check    (the gate only)
+// parameter table: a gate (kinematics and dynamics agree to 1e-9), then the timed cases.
+// What it measures and how: docs/hands.md, "The engines benchmark".
 #include <algorithm>
 #include <chrono>
 #include <cmath>

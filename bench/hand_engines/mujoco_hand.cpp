@@ -1,26 +1,5 @@
-// The hand in MuJoCo 2.2.2: an MJCF string generated from the HandModel that build_hand made of
-// the parameter table, loaded from an in-memory VFS. What keeps it the same model:
-// - every number printed with %.17g (%g loses about 5e-7, docs/sources.md §3);
-// - compiler angle="radian" (MJCF ranges default to degrees) and inertiafromgeom="false" with an
-//   explicit <inertial> per body (the default would derive inertia from the geoms);
-// - MuJoCo composes several joints in one body in the moving frame, in order, which is our
-//   chain of massless bodies with identity placements: the three slides and the z, x, y hinges
-//   become one body (the palm), so no placeholder masses are needed;
-// - armature per joint as in the table, no joint damping (MuJoCo's Euler would treat it
-//   implicitly, docs/sources.md §2), gravity 0, integrator Euler (semi-implicit, like ours);
-// - contacts and limits switched by disableflags, not by editing the model.
-// The contact cases (EngineOptions::scene) add, from the scene's own numbers:
-// - the scene's implicit PD (7) exactly: dt kd + dt^2 kp added to each joint's armature (MuJoCo's
-//   M is then the M + dt D + dt^2 K of scene.cpp's ABA and Delassus matrix) and the scene's
-//   torque -kp (q - q_d) - kd (qd - qd_d) - dt kp qd in qfrc_applied;
-// - the scene's capsules as geoms, friction mu on every geom (MuJoCo takes the larger of a
-//   pair's), condim 3, the pyramidal cone, PGS or Newton with the scene's iteration cap and
-//   tolerance (MuJoCo's is on the cost's relative decrease, not on a residual), dense Jacobian;
-// - the panel (panel_mjcf): the housing as a world geom, each element a body whose joints carry
-//   the element's inertia as armature (our elements have a diagonal inertia of their own; the
-//   body itself is 1e-9 kg), its spring as stiffness with springref = -preload / k (the same
-//   force), its damper as damping and its stops as range. MuJoCo's Euler treats the damping
-//   implicitly and the spring explicitly; scene.cpp treats both implicitly.
+// The hand in MuJoCo 2.2.2: an MJCF string generated from the same HandModel as ours, loaded
+// from an in-memory VFS. What keeps it the same model: docs/hands.md, "The hand in MuJoCo".
 #include <mujoco/mujoco.h>
 
 #include <algorithm>

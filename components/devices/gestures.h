@@ -1,20 +1,6 @@
-// The scripted operator's gestures: "press the RTRN button", "flip PWR on", "grasp the joystick
-// and push it forward", turned into hand targets q_d that make hand_dynamics' gloved fingers
-// really operate the panel. Two parts:
-//
-// Inverse kinematics on the hand model (world's tree and tables, never copies): damped
-// least squares on points of the hand's bodies (point_jacobian_row), one row per CCS axis, with
-// a posture term in the task's null space that keeps the fingers in a natural shape for the
-// gesture (a pointing hand, a pinch), the finger joints clamped to their limits. Deterministic:
-// a fixed iteration cap and no randomness, so a script always plans the same targets.
-//
-// Planning: a gesture becomes a chain of key poses of the whole hand (21 coordinates), each
-// reached by a minimum-jerk segment (HandProfile::minimum_jerk: position, rate and
-// acceleration continuous, the rate 0 at every key pose). Paths avoid the panel: the hand first
-// rises to a safe height above the panel's highest point, then goes over, then down.
-//
-// The geometry comes from world/ (eva_glove_hand, safer_hand_controller, panel_pose); where a
-// gesture aims is said at each gesture in gestures.cpp.
+// The scripted operator's gestures (press, flip, grasp, deflect, ...) turned into hand targets
+// q_d by damped least-squares inverse kinematics on world's hand model and minimum-jerk key
+// poses that avoid the panel; docs/operator.md, "How a gesture is planned".
 #pragma once
 
 #include <array>

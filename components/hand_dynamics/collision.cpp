@@ -1,21 +1,5 @@
-// Capsule-capsule: the closest points of two segments by Ericson's clamped line solution (Real-
-// Time Collision Detection, 2005, 5.1.9), with zero-length segments as points and parallel ones
-// solved from one end. Capsule-box: in the box's frame the squared distance from the segment
-// point p(t) to the box, g(t) = sum_i max(|p_i(t)| - h_i, 0)^2, is convex and quadratic between
-// the (at most six) parameters where p(t) crosses a face plane, so its minimum over [0, 1] is
-// exact: the stationary point of each piece, clamped to the piece. When the segment enters the
-// box, its signed distance is the minimum of m(t) = max over the six faces of
-// (+-p_i(t) - h_i), convex and piecewise linear, so it is reached at t = 0, t = 1 or where two
-// faces' lines cross (15 pairs): also exact, and the face that attains it is the face of least
-// penetration.
-//
-// Two-point contacts, for a capsule lying flat (sin of its angle to the face or to the other
-// axis at most kFlatSine): the ends of the part of the axis over the face, or of the overlap of
-// the axes. Both take the normal of the closest points, and each its separation along that
-// normal: its true distance for an axis outside the box; between the closest distance and its
-// own for a capsule along another (the closest points' plane separates the axes); and, for an
-// axis inside the box, within kFlatSine times the axis length of the closest distance. When
-// both ends are not within the margin the contact is the closest points alone.
+// Capsule-capsule and capsule-box distances in closed form, with two-point contacts for a
+// capsule lying flat. The geometry of each case and why it is exact: docs/hands.md, "Collision".
 #include "collision.h"
 
 #include <algorithm>

@@ -1,22 +1,7 @@
-// Two hands and the panel they operate, stepped together: the paper's section 3 pipeline
-// with the panel's elements as bodies in the same mixed LCP (4). MuJoCo's split: SceneModel
-// is fixed for a run, SceneData holds everything a step writes, preallocated.
-//
-// One step of dt is one call per stage (scene.cpp, step), as MuJoCo's mj_step:
-//   free_motion   PD torques (7) toward q_d, qd_d, with the damping and stiffness treated
-//                 implicitly: (M + dt Kd + dt^2 Kp) dqd = dt (Q_pd(q, qd) - dt Kp qd - C), by
-//                 ABA with dt Kd + dt^2 Kp added to each joint's d_i (implicit_diagonal; explicit
-//                 PD would need dt kd lambda_max(M^-1) < 2, which the light fingertips break at
-//                 1 ms), giving qd' of (3); the same for the panel's elements (springs,
-//                 detents, dampers), diagonal;
-//   find_contacts every capsule of a hand against every shape of the panel (collision.h);
-//   build_rows    contact normals and box friction, the hands' joint limits, the elements'
-//                 stops (delassus.h);
-//   assemble      A = J M^-1 J^T summed over the hands (test forces) and the elements, and b;
-//   solve         PGS (4), warm-started from the last step's impulses of the same rows;
-//   integrate     velocities corrected by the impulses (5), positions advanced (6).
-// Drift: a penetration is removed at erp per step through the normal row's bias (velocity-
-// level Baumgarte); a gap within the margin allows exactly the speed that closes it.
+// Two hands and the panel they operate, stepped together: the paper's section 3 pipeline with
+// the panel's elements as bodies in the same mixed LCP (4). MuJoCo's split: SceneModel is fixed
+// for a run, SceneData holds everything a step writes, preallocated. One step is one call per
+// stage (free_motion, find_contacts, build_rows, assemble, solve, integrate): docs/hands.md.
 #pragma once
 
 #include <array>

@@ -1,19 +1,6 @@
-// The component SDK: a component declares its variables once, in declare(), and the SDK
-// derives everything FMI needs from that one table: the fmi2* C functions, the state
-// machine, get/set by value reference, state save/restore and serialisation, and the
-// modelDescription.xml. No hand-written XML, no second list that can drift.
-//
-// A component is a class derived from sdk::Component that owns its model's parameters,
-// state, inputs and outputs as plain members and binds them by reference in declare():
-//
-//   void declare(sdk::Ports& p) override {
-//     p.parameter("mass", params_.mass, 270.0, "kg", "total mass m");
-//     p.input("force.x", inputs_.force.x(), 0.0, "N", "thrust in LCS");
-//     p.output("r.x", state_.r.x(), "m", "position in WCS", sdk::Feedthrough::none);
-//   }
-//
-// The whole mutable state of a component must live in declared variables (outputs, locals),
-// so that a saved FMU state captures it; derived data is rebuilt by initialize().
+// The component SDK: a component declares its variables once, in declare(), and the SDK derives
+// the fmi2* functions, the state machine, get/set, state save/restore and modelDescription.xml
+// from that one table. An example and the rule for state: docs/design.md, "Declaring a component".
 #pragma once
 
 #include <cstdint>

@@ -1,21 +1,7 @@
-// body_reference: the CVODE reference integrator of (8) and (9) against the same closed forms as
-// the fast integrators (oracles.h): the axisymmetric torque-free precession of omega and of the
-// attitude, the Jacobi elliptic solution and the intermediate-axis flip period, constant thrust in
-// free space and in Clohessy-Wiltshire, invariants over an hour; then what the integrator itself
-// promises: tolerance proportionality, agreement with RK4, no state carried between macro-steps,
-// counters, errors, validation, no allocation per step.
-//
-// Error bounds. CVODE keeps each step's estimated local error e within the tolerance,
-// |e_i| <~ rtol |y_i| + atol component by component (in its weighted RMS norm). Every macro-step
-// restarts it (CVodeReInit at each communication point, so no step straddles a change of thrust)
-// at order 1 with a small step: a 10 ms macro-step takes ~5-8 CVODE steps, all of low order. The
-// global error is the sum of the local errors of all the steps taken, carried along by the flow,
-// so the bounds below are that sum of targets, N_steps (rtol |y| + atol) with N_steps counted by
-// CVODE, never a number fitted to the observed error; the "[ measured ]" lines print the margin.
-// Quantities the flow carries without amplification (rates of a regular tumble, invariants,
-// velocities) are held to the sum itself; those that integrate another error (the attitude
-// integrates the rate error, the position the velocity error) get that integral on top.
-// ErrorScalesWithTheTolerance checks that the error really follows rtol.
+// body_reference: the CVODE integrator of (8) and (9) against the fast integrators' closed
+// forms (oracles.h), then what the integrator itself promises. The error bounds are sums of
+// CVODE's own local-error targets, never fitted: docs/verification.md, "How the reference's
+// tests bound its error".
 #include "body_reference.h"
 
 #include <gmock/gmock.h>
